@@ -41,7 +41,7 @@ from suspga.optim.ga import GAParams
 from suspga.optim.landscape import landscape
 from suspga.optim.problem import CachedObjective, DesignSpace
 from suspga.optim.termination import StopRequest
-from suspga.study import run_study
+from suspga.study import run_pareto_study, run_study
 
 
 class _Parser(argparse.ArgumentParser):
@@ -480,54 +480,30 @@ def cmd_optimize(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
         scen, params, stop, seed, record = _resume_settings(args)
     else:
         scen = scenario.load(args.scenario or scenario.default_scenario_path())
+        if scen.algorithm == "nsga2":
+            return _optimize_pareto(args, scen, out, err)
         params, seed = _ga_settings(args, scen)
         stop = scen.ga.stop
-    log_path = None
-    if not args.no_log:
-        default = (
-            args.resume.with_name(args.resume.stem + "-resumed.mcap")
-            if args.resume is not None
-            else runlog.default_log_path(scen, seed)
-        )
-        log_path = args.log or default
-        if args.log is None:
-            log_path.parent.mkdir(exist_ok=True)
-        if log_path.exists():
-            raise InputError(f"{log_path} exists; choose another --log", file="--log")
-        runlog.check_writable(log_path)
+    log_path = _log_path(args, scen, seed)
     progress = None if args.quiet else console.Progress(err, params.generations)
-    stop_request = StopRequest()
-    try:
-        with _graceful_signals(stop_request):
-            study = run_study(
-                scen,
-                params,
-                seed,
-                stop=stop,
-                threads=args.threads,
-                log_path=log_path,
-                argv=["suspga", *(args.argv or [])],
-                on_generation=[progress] if progress else [],
-                extra_rules=[stop_request],
-                resume_from=record,
-                executor=args.executor,
-            )
-    except KeyboardInterrupt:  # a second Ctrl-C: stop now; the log is still finished
-        if progress:
-            progress.close()
-        where = f"; log finished: {log_path}" if log_path else ""
-        err.write(f"suspga: interrupted{where}\n")
-        return 130
-    if progress:
-        progress.close()
-    result = study.result
-    status = {"interrupted": 130, "terminated": 143}.get(result.stop_reason, 0)
-    if status:
-        where = f"; log finished: {log_path}" if log_path else ""
-        err.write(
-            f"suspga: {result.stop_reason} after generation {result.history[-1].generation}"
-            f"{where}\n"
+    with _supervised(progress, log_path, err) as run:
+        study = run_study(
+            scen,
+            params,
+            seed,
+            stop=stop,
+            threads=args.threads,
+            log_path=log_path,
+            argv=["suspga", *(args.argv or [])],
+            on_generation=[progress] if progress else [],
+            extra_rules=[run.stop],
+            resume_from=record,
+            executor=args.executor,
         )
+    if run.interrupted:
+        return 130
+    result = study.result
+    status = _stop_status(result.stop_reason, result.history[-1].generation, log_path, err)
     if args.json:
         payload = {
             "best": study.design,
@@ -559,6 +535,131 @@ def cmd_optimize(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
     if study.failure:
         out.write(f"FAILED: {study.failure}\n")
     console.metrics_table(out, study.metrics)
+    return status
+
+
+def _log_path(args: argparse.Namespace, scen: scenario.Scenario, seed: int) -> Path | None:
+    """The log file this run writes (checked writable and new), or None for --no-log."""
+    if args.no_log:
+        return None
+    default = (
+        args.resume.with_name(args.resume.stem + "-resumed.mcap")
+        if args.resume is not None
+        else runlog.default_log_path(scen, seed)
+    )
+    log_path = args.log or default
+    if args.log is None:
+        log_path.parent.mkdir(exist_ok=True)
+    if log_path.exists():
+        raise InputError(f"{log_path} exists; choose another --log", file="--log")
+    runlog.check_writable(log_path)
+    return log_path
+
+
+def _optimize_pareto(
+    args: argparse.Namespace, scen: scenario.Scenario, out: IO[str], err: IO[str]
+) -> int:
+    """``suspga optimize`` of an ``algorithm: nsga2`` scenario: a Pareto front."""
+    if not scen.genes:
+        raise InputError(
+            "no free gene to optimise (every gene is pinned)", file=scen.source, key="design"
+        )
+    spec = dataclasses.replace(
+        scen.pareto,
+        **{
+            k: v
+            for k, v in (
+                ("population", args.population),
+                ("generations", args.generations),
+                ("seed", args.seed),
+            )
+            if v is not None
+        },
+    )
+    if spec.population < 4:
+        raise InputError("NSGA-II needs a population of at least 4", file="--population")
+    log_path = _log_path(args, scen, spec.seed)
+    progress = None if args.quiet else console.Progress(err, spec.generations)
+    with _supervised(progress, log_path, err) as run:
+        study = run_pareto_study(
+            scen,
+            spec,
+            threads=args.threads,
+            log_path=log_path,
+            argv=["suspga", *(args.argv or [])],
+            on_generation=[lambda entry: progress(entry.stats)] if progress else [],
+            stop_requested=lambda: run.stop.reason,
+            executor=args.executor,
+        )
+    if run.interrupted:
+        return 130
+    result = study.result
+    status = _stop_status(result.stop_reason, result.history[-1].stats.generation, log_path, err)
+    generations = result.history[-1].stats.generation
+    if args.json:
+        payload = {
+            "front": study.front,
+            "hypervolume": result.hypervolume,
+            "reference": [float(v) for v in result.reference],
+            "generations": generations,
+            "evaluations": result.evaluations,
+            "simulations": result.simulations,
+            "wall_s": result.wall_s,
+            "stop_reason": result.stop_reason,
+            "seed": spec.seed,
+            "weighted_optimum": study.weighted,
+            "log": None if log_path is None else str(log_path),
+        }
+        json.dump(payload, out, allow_nan=False)
+        out.write("\n")
+        return status
+    _scenario_header(out, scen)
+    out.write(
+        f"NSGA-II   population {spec.population}, seed {spec.seed}: stopped "
+        f"({result.stop_reason}) after {generations} generations, {result.evaluations} "
+        f"evaluations, {result.simulations} simulations, {result.wall_s:.1f} s\n"
+        f"front     {len(study.front)} designs, hypervolume {result.hypervolume:.6g} "
+        f"(reference {', '.join(f'{v:.4g}' for v in result.reference)})\n"
+    )
+    if log_path is not None:
+        out.write(f"log       {log_path}\n")
+    console.front_table(out, study.front, study.weighted)
+    return status
+
+
+@dataclasses.dataclass
+class _Run:
+    """A supervised run: its stop request, and whether a second Ctrl-C cut it short."""
+
+    stop: StopRequest = dataclasses.field(default_factory=StopRequest)
+    interrupted: bool = False
+
+
+@contextlib.contextmanager
+def _supervised(progress: console.Progress | None, log_path: Path | None, err: IO[str]):
+    """Runs an optimisation under graceful signals; a second Ctrl-C ends it at once
+    (the log is still finished on the way out) and sets ``interrupted``."""
+    run = _Run()
+    try:
+        with _graceful_signals(run.stop):
+            yield run
+    except KeyboardInterrupt:
+        run.interrupted = True
+        if progress:
+            progress.close()
+        where = f"; log finished: {log_path}" if log_path else ""
+        err.write(f"suspga: interrupted{where}\n")
+        return
+    if progress:
+        progress.close()
+
+
+def _stop_status(reason: str, generation: int, log_path: Path | None, err: IO[str]) -> int:
+    """Exit status of a finished run: 130/143 if a signal stopped it (said on stderr)."""
+    status = {"interrupted": 130, "terminated": 143}.get(reason, 0)
+    if status:
+        where = f"; log finished: {log_path}" if log_path else ""
+        err.write(f"suspga: {reason} after generation {generation}{where}\n")
     return status
 
 
@@ -679,7 +780,45 @@ def _summary(record: logreader.RunRecord) -> dict:
         "best": None if best is None else best["genes"],
         "objective": None if best is None else best["objective"],
         "metrics": None if best is None else best["metrics"],
+        **_front_summary(record),
     }
+
+
+def _front_summary(record: logreader.RunRecord) -> dict:
+    """An NSGA-II log's final front and its hypervolume (nothing for a GA log)."""
+    if not record.fronts:
+        return {}
+    final = record.final_front or record.fronts[-1]
+    return {
+        "front": [{"design": p["genes"], "objectives": p["objectives"]} for p in final["points"]],
+        "hypervolume": final["hypervolume"],
+        "hypervolume_per_generation": [f["hypervolume"] for f in record.fronts],
+        "weighted_optimum": final.get("weighted_optimum"),
+    }
+
+
+def _report_figures(record: logreader.RunRecord) -> dict[str, object]:
+    """File name -> figure drawer, for what the log holds (GA or NSGA-II, quarter or
+    half car)."""
+    figures: dict[str, object] = {}
+    signals = next(iter(record.responses.values()), {})
+    if record.fronts:
+        figures["pareto_front.png"] = lambda p: report.pareto_figure(record, console.UNITS, p)
+        figures["hypervolume.png"] = lambda p: report.hypervolume_figure(record, p)
+    elif "z1" in signals or not signals:
+        figures["fig5_population.png"] = lambda p: report.population_figure(record, p)
+    if not record.fronts:
+        figures["fig6_7_convergence.png"] = lambda p: report.convergence_figure(record, p)
+    if "z1" in signals:
+        figures["fig8_10_displacement.png"] = lambda p: report.response_figure(
+            record, "z1", "body displacement z1 (m)", p
+        )
+        figures["fig9_11_acceleration.png"] = lambda p: report.response_figure(
+            record, "z1_acc", "body acceleration (m/s²)", p
+        )
+    elif "heave" in signals:
+        figures["half_car_responses.png"] = lambda p: report.half_car_response_figure(record, p)
+    return figures
 
 
 def cmd_report(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
@@ -689,16 +828,7 @@ def cmd_report(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
     folder = args.out or args.log.with_name(args.log.stem + "-report")
     folder.mkdir(parents=True, exist_ok=True)
     _check_output(folder / "x.png", "--out")
-    figures = {
-        "fig5_population.png": lambda p: report.population_figure(record, p),
-        "fig6_7_convergence.png": lambda p: report.convergence_figure(record, p),
-        "fig8_10_displacement.png": lambda p: report.response_figure(
-            record, "z1", "body displacement z1 (m)", p
-        ),
-        "fig9_11_acceleration.png": lambda p: report.response_figure(
-            record, "z1_acc", "body acceleration (m/s²)", p
-        ),
-    }
+    figures = _report_figures(record)
     written = []
     for name, draw in figures.items():
         draw(folder / name)
@@ -713,12 +843,18 @@ def cmd_report(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
     out.write(
         f"scenario  {summary['scenario']}, seed {summary['seed']}: "
         f"{summary['generations']} generations, {summary['evaluations']} evaluations, "
-        f"{summary['simulations']} simulations\n\nbest design\n"
+        f"{summary['simulations']} simulations\n"
     )
-    console.design_table(out, summary["best"])
-    console.metrics_table(
-        out, {k: (v if v is not None else float("nan")) for k, v in summary["metrics"].items()}
-    )
+    if "front" in summary:
+        out.write(f"hypervolume {summary['hypervolume']:.6g}\n")
+        console.front_table(out, summary["front"], summary["weighted_optimum"])
+    else:
+        out.write("\nbest design\n")
+        console.design_table(out, summary["best"])
+        console.metrics_table(
+            out,
+            {k: (v if v is not None else float("nan")) for k, v in summary["metrics"].items()},
+        )
     out.write("\nfigures\n" + "".join(f"  {w}\n" for w in written))
     return 0
 

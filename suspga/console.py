@@ -3,26 +3,33 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import IO
 
-from suspga.metrics import METRICS
+from suspga.kinds import KINDS
 from suspga.optim.termination import GenerationStats
-from suspga.vehicle import PARAMETERS
+
+# every kind's parameters and metrics (a name means the same in every kind)
+_PARAMETERS = {n: p for k in KINDS.values() for n, p in k.parameters.items()}
+UNITS = {n: u for k in KINDS.values() for n, u in k.metrics.items()}
 
 
 def design_table(out: IO[str], design: Mapping[str, float]) -> None:
     """One line per gene: name, value, unit, description."""
     for name, value in design.items():
-        p = PARAMETERS[name]
-        out.write(f"  {name:<4} {value:>14,.1f} {p.unit:<7} {p.description}\n")
+        p = _PARAMETERS[name]
+        text = f"{value:>14,.1f}" if abs(value) >= 100 else f"{value:>14.4g}"
+        out.write(f"  {name:<5} {text} {p.unit:<7} {p.description}\n")
 
 
 def metrics_table(out: IO[str], metrics: Mapping[str, float]) -> None:
-    """One line per metric with its unit, then the objective."""
-    out.write(f"\n{'metric':<30} {'value':>14}  unit\n")
-    for name, unit in [*METRICS.items(), ("objective", "-")]:
-        out.write(f"{name:<30} {metrics[name]:>14.6g}  {unit}\n")
+    """One line per metric with its unit (the objective, if there is one, last)."""
+    out.write(f"\n{'metric':<34} {'value':>14}  unit\n")
+    names = [n for n in metrics if n != "objective"] + (
+        ["objective"] if "objective" in metrics else []
+    )
+    for name in names:
+        out.write(f"{name:<34} {metrics[name]:>14.6g}  {UNITS.get(name, '-')}\n")
 
 
 def json_numbers(values: Mapping[str, float]) -> dict[str, float | None]:
@@ -75,3 +82,41 @@ class Progress:
         if self.tty:
             self.stream.write("\n")
             self.stream.flush()
+
+
+def front_table(out: IO[str], front: Sequence[Mapping], weighted: Mapping | None = None) -> None:
+    """A Pareto front, one design per line (genes, then objectives), sorted as given,
+    and the single-objective optimum below it if there is one.
+
+    Args:
+        out: where to write.
+        front: points {"design": gene -> value, "objectives": metric -> value}.
+        weighted: {"design", "objectives", "objective", "simulations"} or None.
+    """
+    if not front:
+        out.write("\nPareto front: empty (no feasible design)\n")
+        return
+    genes, objectives = list(front[0]["design"]), list(front[0]["objectives"])
+    width = max(len(o) for o in objectives) + 2
+
+    def row(point: Mapping) -> str:
+        return (
+            "".join(f"{point['design'][n]:>12.6g}" for n in genes)
+            + "".join(f"{point['objectives'][o]:>{width}.6g}" for o in objectives)
+            + "\n"
+        )
+
+    out.write(
+        f"\nPareto front ({len(front)} designs)\n"
+        + "".join(f"{n:>12}" for n in genes)
+        + "".join(f"{o:>{width}}" for o in objectives)
+        + "\n"
+    )
+    for point in front:
+        out.write(row(point))
+    if weighted:
+        out.write(
+            f"\nsingle-objective optimum under the same constraints (objective "
+            f"{weighted['objective']:.6g}, {weighted['simulations']} more simulations)\n"
+            + row(weighted)
+        )

@@ -13,7 +13,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from suspga.metrics import ride_metrics
 from suspga.objectives import objective
 from suspga.rollout import DEFAULT_MAX_BATCH_BYTES, BatchSimulator, Responses
 from suspga.scenario import Scenario
@@ -58,7 +57,11 @@ class Evaluator:
         self.model = scenario.build_model()
         self.road = scenario.road_input()
         self.simulator = BatchSimulator(
-            self.model, self.road, nthread=threads, max_batch_bytes=max_batch_bytes
+            self.model,
+            self.road,
+            road_behind=scenario.road_input,
+            nthread=threads,
+            max_batch_bytes=max_batch_bytes,
         )
         # the lowest-objective design of the last evaluate() call and its responses,
         # kept so that a log can record a new best without simulating it again
@@ -94,7 +97,9 @@ class Evaluator:
         self.last_best = None
         for start, responses in self.simulator.simulate(params):
             chunk_params = params[start : start + len(responses)]
-            metrics = ride_metrics(responses, chunk_params, body_freq=self.scenario.body_freq)
+            metrics = self.scenario.kind.ride_metrics(
+                responses, chunk_params, body_freq=self.scenario.body_freq
+            )
             metrics["objective"] = objective(metrics, self.scenario.objective)
             i = int(np.argmin(metrics["objective"]))
             if metrics["objective"][i] < best_f:

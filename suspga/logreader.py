@@ -20,7 +20,9 @@ from mcap.stream_reader import StreamReader
 
 from suspga.errors import InputError
 
-RESPONSE_FIELDS = ("t", "z1", "z2", "z1_acc", "travel", "tire_force", "road")
+# the non-signal fields of a response sample; every other field is a signal (a quarter
+# car's z1, z2, z1_acc, travel, tire_force; a half car's heave, pitch, seat_acc, ...)
+RESPONSE_LABELS = ("label", "generation", "genes")
 
 
 @dataclass
@@ -34,6 +36,8 @@ class RunRecord:
         generations: the ``/suspga/generation`` messages in order.
         individuals: the ``/suspga/individual`` messages in order.
         states: the ``/suspga/state`` messages (GA state per generation) in order.
+        fronts: the ``/suspga/pareto/front`` messages (NSGA-II front per generation).
+        final_front: the ``/suspga/pareto/final`` message, if the NSGA-II run finished.
         responses: label -> {field -> (n,) array}: ``best``, ``harder``, ``softer``, and
             ``improvement`` (the last improvement only).
         counts: topic -> number of messages.
@@ -48,6 +52,8 @@ class RunRecord:
     generations: list[dict] = field(default_factory=list)
     individuals: list[dict] = field(default_factory=list)
     states: list[dict] = field(default_factory=list)
+    fronts: list[dict] = field(default_factory=list)
+    final_front: dict | None = None
     responses: dict[str, dict[str, np.ndarray]] = field(default_factory=dict)
     counts: dict[str, int] = field(default_factory=dict)
     schemas: dict[str, str] = field(default_factory=dict)
@@ -134,9 +140,14 @@ def _take(record: RunRecord, samples: dict, topic: str, payload: dict) -> None:
         record.individuals.append(payload)
     elif topic == "/suspga/state":
         record.states.append(payload)
+    elif topic == "/suspga/pareto/front":
+        record.fronts.append(payload)
+    elif topic == "/suspga/pareto/final":
+        record.final_front = payload
     elif topic.startswith("/suspga/response/"):
         label = topic.rsplit("/", 1)[-1]
         record.response_genes[label] = payload["genes"]
-        series = samples[label].setdefault(payload["generation"], {k: [] for k in RESPONSE_FIELDS})
-        for k in RESPONSE_FIELDS:
+        fields = [k for k in payload if k not in RESPONSE_LABELS]
+        series = samples[label].setdefault(payload["generation"], {k: [] for k in fields})
+        for k in fields:
             series[k].append(payload[k])

@@ -197,3 +197,98 @@ def response_figure(record: object, field_name: str, ylabel: str, path: Path) ->
 
 def _genes_of(record: object, label: str) -> dict[str, float]:
     return record.response_genes.get(label, {})
+
+
+def pareto_figure(record: object, units: dict[str, str], path: Path) -> None:
+    """The NSGA-II front: every feasible design evaluated, the fronts of the first,
+    middle and last generations, and the single-objective (weighted-sum) optimum."""
+    final = record.final_front or record.fronts[-1]
+    x_name, y_name = final["objectives"][:2]
+    fig, ax = plt.subplots(figsize=(7.5, 5.5), constrained_layout=True)
+    evaluated = [i for i in record.individuals if i["objective"] is not None]
+    constraints = final.get("constraints", [])
+
+    def feasible(metrics: dict) -> bool:
+        return all(
+            (c["min"] is None or metrics[c["metric"]] >= c["min"])
+            and (c["max"] is None or metrics[c["metric"]] <= c["max"])
+            for c in constraints
+        )
+
+    for ok, colour, name in ((False, "#f3d3d3", "infeasible"), (True, "0.75", "feasible")):
+        group = [i for i in evaluated if feasible(i["metrics"]) == ok]
+        ax.scatter(
+            [i["metrics"][x_name] for i in group],
+            [i["metrics"][y_name] for i in group],
+            s=6,
+            color=colour,
+            label=f"{name} designs evaluated ({len(group)})",
+        )
+    picks = sorted({0, len(record.fronts) // 2, len(record.fronts) - 1})
+    colours = plt.cm.viridis(np.linspace(0.0, 0.85, len(picks)))
+    for colour, k in zip(colours, picks, strict=True):
+        front = record.fronts[k]
+        points = sorted(front["points"], key=lambda p: p["objectives"][x_name])
+        ax.plot(
+            [p["objectives"][x_name] for p in points],
+            [p["objectives"][y_name] for p in points],
+            marker="o",
+            ms=3.5,
+            lw=1.0,
+            color=colour,
+            label=f"front, generation {front['generation']} (HV {front['hypervolume']:.4g})",
+        )
+    weighted = final.get("weighted_optimum")
+    if weighted:
+        ax.plot(
+            weighted["objectives"][x_name],
+            weighted["objectives"][y_name],
+            marker="*",
+            ms=16,
+            color="tab:red",
+            ls="none",
+            label="single-objective (weighted-sum) optimum",
+        )
+    ax.set_xlabel(f"{x_name} ({units.get(x_name, '-')})")
+    ax.set_ylabel(f"{y_name} ({units.get(y_name, '-')})")
+    ax.set_title(f"{record.scenario_name}: Pareto front (NSGA-II)")
+    ax.legend(fontsize=8)
+    save_figure(fig, path)
+
+
+def hypervolume_figure(record: object, path: Path) -> None:
+    """Hypervolume of each generation's front, to the run's reference point."""
+    g = [f["generation"] for f in record.fronts]
+    fig, ax = plt.subplots(figsize=(7, 4.5), constrained_layout=True)
+    ax.plot(g, [f["hypervolume"] for f in record.fronts], marker=".", color="k")
+    reference = (record.final_front or {}).get("reference")
+    note = f" (reference {', '.join(f'{v:.4g}' for v in reference)})" if reference else ""
+    ax.set_xlabel("generation")
+    ax.set_ylabel("hypervolume")
+    ax.set_title(f"{record.scenario_name}: hypervolume per generation{note}", fontsize=10)
+    save_figure(fig, path)
+
+
+HALF_CAR_SIGNALS = (
+    ("heave", "heave z (m)"),
+    ("pitch", "pitch (rad)"),
+    ("seat_acc", "seat acceleration (m/s²)"),
+    ("front_travel", "front travel (m)"),
+    ("rear_travel", "rear travel (m)"),
+)
+
+
+def half_car_response_figure(record: object, path: Path) -> None:
+    """The half car's best design: heave, pitch, seat acceleration and travels."""
+    label = "best" if "best" in record.responses else "improvement"
+    series = record.responses[label]
+    fig, axes = plt.subplots(
+        len(HALF_CAR_SIGNALS), 1, figsize=(9, 10), sharex=True, constrained_layout=True
+    )
+    for ax, (name, ylabel) in zip(axes, HALF_CAR_SIGNALS, strict=True):
+        ax.plot(series["t"], series[name], lw=0.9, color="tab:red")
+        ax.set_ylabel(ylabel, fontsize=9)
+    axes[-1].set_xlabel("time (s)")
+    genes = ", ".join(f"{k}={v:,.0f}" for k, v in _genes_of(record, label).items())
+    axes[0].set_title(f"{record.scenario_name}: responses of {genes}", fontsize=10)
+    save_figure(fig, path)

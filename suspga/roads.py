@@ -124,7 +124,9 @@ class RoadInput:
         return len(self.time_s)
 
 
-def road_input(road: Road, *, speed_mps: float, timestep_s: float, nstep: int) -> RoadInput:
+def road_input(
+    road: Road, *, speed_mps: float, timestep_s: float, nstep: int, delay_m: float = 0.0
+) -> RoadInput:
     """Replays ``road`` at constant speed on the grid t_k = k*timestep_s, k < nstep.
 
     Args:
@@ -132,14 +134,20 @@ def road_input(road: Road, *, speed_mps: float, timestep_s: float, nstep: int) -
         speed_mps: vehicle speed, m/s.
         timestep_s: simulation timestep, s.
         nstep: number of samples.
+        delay_m: how far behind the leading wheel this wheel runs, m (a half car's
+            rear wheel: the wheelbase). It stands on a flat approach at the start's
+            elevation until it reaches the start of the road.
 
     Returns:
         The road input; elevations relative to the road at x = 0.
     """
     t = np.arange(nstep) * timestep_s
-    x = speed_mps * t
-    zg, slope = road.elevation(x)
+    x = speed_mps * t - delay_m
+    on_road = x >= 0.0
+    zg, slope = road.elevation(np.maximum(x, 0.0))
     z0, _ = road.elevation(np.zeros(1))
+    zg = np.where(on_road, zg, z0[0])
+    slope = np.where(on_road, slope, 0.0)
     return RoadInput(time_s=t, distance_m=x, elevation_m=zg - z0[0], velocity_mps=slope * speed_mps)
 
 

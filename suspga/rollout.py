@@ -12,62 +12,18 @@ from __future__ import annotations
 
 import copy
 import os
-from collections.abc import Iterator, Mapping, Sequence
-from dataclasses import dataclass
+from collections.abc import Callable, Iterator, Mapping, Sequence
 
 import mujoco
 import numpy as np
 from mujoco import rollout as mj_rollout
 
-from suspga import vehicle
+from suspga import kinds, vehicle
+from suspga.responses import Responses
 from suspga.roads import RoadInput
 
 FULLPHYSICS = mujoco.mjtState.mjSTATE_FULLPHYSICS
 DEFAULT_MAX_BATCH_BYTES = 256 * 1024 * 1024
-
-
-@dataclass(frozen=True)
-class Responses:
-    """Time histories of a batch of designs, measured from static equilibrium.
-
-    Sample k is the state at t_k = k*dt, before step k (MuJoCo computes sensors
-    before integrating). All arrays are (n, nstep) in SI units.
-
-    Attributes:
-        time_s: (nstep,) sample times, s.
-        body_disp_m: sprung-mass displacement z1, m.
-        wheel_disp_m: unsprung-mass displacement z2, m.
-        body_accel_mps2: sprung-mass acceleration z1'', m/s^2.
-        susp_travel_m: suspension deflection z1 - z2, m.
-        tire_force_n: tyre force change from the static load, N.
-        static_tire_force_n: (n,) static tyre load, N.
-        failure: per design, ``None`` or why its rollout is not usable.
-    """
-
-    time_s: np.ndarray
-    body_disp_m: np.ndarray
-    wheel_disp_m: np.ndarray
-    body_accel_mps2: np.ndarray
-    susp_travel_m: np.ndarray
-    tire_force_n: np.ndarray
-    static_tire_force_n: np.ndarray
-    failure: tuple[str | None, ...]
-
-    def __len__(self) -> int:
-        return len(self.failure)
-
-    def row(self, i: int) -> Responses:
-        """Design i alone, as a batch of one (copies)."""
-        return Responses(
-            time_s=self.time_s,
-            body_disp_m=self.body_disp_m[i : i + 1].copy(),
-            wheel_disp_m=self.wheel_disp_m[i : i + 1].copy(),
-            body_accel_mps2=self.body_accel_mps2[i : i + 1].copy(),
-            susp_travel_m=self.susp_travel_m[i : i + 1].copy(),
-            tire_force_n=self.tire_force_n[i : i + 1].copy(),
-            static_tire_force_n=self.static_tire_force_n[i : i + 1].copy(),
-            failure=(self.failure[i],),
-        )
 
 
 def default_threads() -> int:
@@ -85,6 +41,8 @@ class BatchSimulator:
         model: the compiled base model (vehicle parameters already written).
         road: the road input on the simulation's time grid; its timestep must be
             ``model.opt.timestep``.
+        road_behind: distance behind the front wheel (m) -> that wheel's road input;
+            needed by kinds whose rear wheels follow the front (the half car).
         nthread: rollout threads; ``None`` means all cores.
         max_batch_bytes: memory budget of one chunk's recorded trajectories, bytes.
 
@@ -96,6 +54,7 @@ class BatchSimulator:
         model: mujoco.MjModel,
         road: RoadInput,
         *,
+        road_behind: Callable[[float], RoadInput] | None = None,
         nthread: int | None = None,
         max_batch_bytes: int = DEFAULT_MAX_BATCH_BYTES,
     ):
@@ -103,11 +62,14 @@ class BatchSimulator:
             raise ValueError("road time grid and model timestep differ")
         self.model = model
         self.road = road
+        self.kind = kinds.kind_of(model)
+        self._road_behind = road_behind
+        self._delayed: dict[float, RoadInput] = {0.0: road}
         self.nthread = nthread or default_threads()
         self.nstate = mujoco.mj_stateSize(model, FULLPHYSICS)
         per_design = road.nstep * (self.nstate + model.nsensordata + model.nu) * 8
         self.chunk = max(1, min(4096, max_batch_bytes // per_design))
-        self._slices = {name: _sensor_slice(model, name) for name in vehicle.SENSORS}
+        self._slices = {name: _sensor_slice(model, name) for name in self.kind.sensors}
         self._models: list[mujoco.MjModel] = []
         self._buffers: tuple[np.ndarray, np.ndarray] | None = None
         self._no_equilibrium: set[int] = set()
@@ -132,11 +94,12 @@ class BatchSimulator:
         """Simulates designs chunk by chunk.
 
         Args:
-            designs: per design, parameter name -> value (see ``vehicle.PARAMETERS``);
+            designs: per design, parameter name -> value (see ``kinds.Kind.parameters``);
                 names not given take the base model's values.
 
         Yields:
-            (index of the chunk's first design, its responses), in order.
+            (index of the chunk's first design, its responses: the kind's responses
+            class, ``Responses`` for the quarter car), in order.
         """
         # equal chunks, so that the last one does not leave threads idle
         nchunk = -(-len(designs) // self.chunk)
@@ -166,7 +129,7 @@ class BatchSimulator:
             self._models.append(copy.copy(self.model))
         models = self._models[:n]
         x0 = np.empty((n, self.nstate))
-        static_force = np.empty(n)
+        static_force = np.empty((n, self.model.nu))
         full = [{**self._base, **values} for values in designs]
         self._no_equilibrium = set()
         for i, (m, values) in enumerate(zip(models, full, strict=True)):
@@ -179,12 +142,8 @@ class BatchSimulator:
                 static_force[i] = np.nan
                 continue
             x0[i] = eq.state
-            static_force[i] = eq.tire_force_n
-        kt = np.array([d["kt"] for d in full])
-        ct = np.array([d["ct"] for d in full])
-        if np.all(kt == kt[0]) and np.all(ct == ct[0]):
-            kt, ct = kt[:1], ct[:1]
-        ctrl = vehicle.tire_control(kt, ct, self.road.elevation_m, self.road.velocity_mps)
+            static_force[i] = eq.tire_forces_n
+        ctrl = self._controls(full)
         if self._buffers is None or self._buffers[0].shape[0] < n:
             # reused between calls: no page faults for fresh output arrays each generation
             self._buffers = (
@@ -202,6 +161,34 @@ class BatchSimulator:
         )
         return state, sensordata, static_force
 
+    def _controls(self, full: Sequence[Mapping[str, float]]) -> np.ndarray:
+        """Tyre controls (n or 1, nstep, nu) that replay the road under every tyre."""
+        columns = []
+        for tyre in self.kind.tyres:
+            rows = {(d[tyre.kt], d[tyre.ct], tyre.behind(d)) for d in full}
+            shared = len(rows) == 1  # one row for all: the rollout broadcasts it
+            per_design = (
+                [next(iter(rows))]
+                if shared
+                else [(d[tyre.kt], d[tyre.ct], tyre.behind(d)) for d in full]
+            )
+            column = np.empty((len(per_design), self.road.nstep))
+            for i, (kt, ct, behind) in enumerate(per_design):
+                road = self._road_at(behind)
+                column[i] = vehicle.tire_control(kt, ct, road.elevation_m, road.velocity_mps)[
+                    0, :, 0
+                ]
+            columns.append(column)
+        rows = max(len(c) for c in columns)
+        return np.stack([np.broadcast_to(c, (rows, self.road.nstep)) for c in columns], axis=-1)
+
+    def _road_at(self, behind_m: float) -> RoadInput:
+        if behind_m not in self._delayed:
+            if self._road_behind is None:
+                raise ValueError("this vehicle has a rear wheel: give the simulator road_behind")
+            self._delayed[behind_m] = self._road_behind(behind_m)
+        return self._delayed[behind_m]
+
     def _responses(
         self, state: np.ndarray, sensordata: np.ndarray, static_force: np.ndarray
     ) -> Responses:
@@ -214,21 +201,8 @@ class BatchSimulator:
                 failure.append("no static equilibrium (singular stiffness)")
             else:
                 failure.append(_failure(state[i], sensordata[i], expected_time))
-        s = self._slices
-        body_z = sensordata[:, :, s["body_pos"]][:, :, 2]
-        wheel = sensordata[:, :, s["wheel_pos"]][:, :, 0]
-        travel = sensordata[:, :, s["susp_travel"]][:, :, 0]
-        accel = sensordata[:, :, s["body_accel"]][:, :, 2] + self.model.opt.gravity[2]
-        tire = sensordata[:, :, s["tire_force"]][:, :, 0]
-        return Responses(
-            time_s=self.road.time_s,
-            body_disp_m=body_z - body_z[:, :1],
-            wheel_disp_m=wheel - wheel[:, :1],
-            body_accel_mps2=accel,
-            susp_travel_m=travel - travel[:, :1],
-            tire_force_n=tire - static_force[:, None],
-            static_tire_force_n=static_force,
-            failure=tuple(failure),
+        return self.kind.extract(
+            self.model, self.road.time_s, sensordata, self._slices, static_force, tuple(failure)
         )
 
 

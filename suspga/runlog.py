@@ -46,9 +46,10 @@ from suspga import __version__, roads, vehicle
 from suspga.errors import InputError
 from suspga.logreader import RunRecord
 from suspga.optim.ga import GAState
+from suspga.optim.pareto import FrontStats, ParetoResult
 from suspga.optim.problem import Record
 from suspga.optim.termination import GenerationStats
-from suspga.rollout import Responses
+from suspga.responses import HalfCarResponses, Responses
 from suspga.scenario import Scenario
 
 NS = 1_000_000_000
@@ -103,6 +104,20 @@ SCHEMAS: dict[str, dict] = {
             "travel": _NUMBER,
             "tire_force": _NUMBER,
             "road": _NUMBER,
+            **{
+                name: _NUMBER
+                for name in (
+                    "heave",
+                    "pitch",
+                    "heave_acc",
+                    "pitch_acc",
+                    "seat_acc",
+                    "front_travel",
+                    "rear_travel",
+                    "front_tire_force",
+                    "rear_tire_force",
+                )
+            },
         },
     },
 }
@@ -117,8 +132,31 @@ SCHEMAS["suspga.GAState"] = {
         "rng_state": {"type": "string", "description": "JSON of numpy bit_generator.state"},
     },
 }
+_POINT = {
+    "type": "object",
+    "properties": {"genes": _GENES, "objectives": _GENES},
+}
+SCHEMAS["suspga.Front"] = {
+    "title": "suspga.Front",
+    "description": "An NSGA-II generation's Pareto front (feasible, non-dominated), SI units.",
+    "type": "object",
+    "properties": {
+        "generation": {"type": "integer"},
+        "objectives": {"type": "array", "items": {"type": "string"}},
+        "hypervolume": _NUMBER,
+        "reference": {"type": "array", "items": _NUMBER},
+        "evaluations": {"type": "integer"},
+        "simulations": {"type": "integer"},
+        "elapsed_s": _NUMBER,
+        "points": {"type": "array", "items": _POINT},
+        "weighted_optimum": {"type": ["object", "null"], "description": "final front only"},
+        "constraints": {"type": "array", "description": "final front only: metric, min, max"},
+    },
+}
 TOPICS = {
     "/suspga/generation": "suspga.Generation",
+    "/suspga/pareto/front": "suspga.Front",
+    "/suspga/pareto/final": "suspga.Front",
     "/suspga/state": "suspga.GAState",
     "/suspga/individual": "suspga.Individual",
     "/suspga/response/improvement": "suspga.Response",
@@ -353,7 +391,9 @@ class RunLog:
                 "evaluations": stats.evaluations,
                 "simulations": stats.simulations,
                 "elapsed_s": stats.elapsed_s,
-                "best_genes": dict(zip(names, map(float, best_genes), strict=True)),
+                "best_genes": {
+                    n: _finite(float(v)) for n, v in zip(names, best_genes, strict=True)
+                },
             },
             log_time=self.start_ns + int(stats.elapsed_s * NS),
         )
@@ -362,6 +402,52 @@ class RunLog:
         self._generation = stats.generation + 1
         self._writer.flush()
         return improved
+
+    def front(self, entry: FrontStats, objectives: Sequence[str]) -> None:
+        """Logs an NSGA-II generation: its statistics and its front; flushes."""
+        self._channels["/suspga/pareto/front"].log(
+            self._front_message(entry, objectives),
+            log_time=self.start_ns + int(entry.stats.elapsed_s * NS),
+        )
+        first = entry.genes[0] if len(entry.genes) else np.full(len(self.scenario_genes), np.nan)
+        self.generation(entry.stats, first)
+
+    def final_front(
+        self, result: ParetoResult, objectives: Sequence[str], weighted: Mapping | None
+    ) -> None:
+        """Logs the final front, its reference point and the weighted-sum optimum."""
+        last = result.history[-1]
+        message = self._front_message(
+            FrontStats(last.stats, result.genes, result.objectives, result.hypervolume), objectives
+        )
+        message["reference"] = [float(v) for v in result.reference]
+        message["weighted_optimum"] = _jsonable(weighted) if weighted else None
+        message["constraints"] = [
+            {"metric": c.metric, "min": c.low, "max": c.high}
+            for c in (self.scenario.pareto.constraints if self.scenario.pareto else ())
+        ]
+        self._channels["/suspga/pareto/final"].log(
+            message, log_time=self.start_ns + int(result.wall_s * NS)
+        )
+        self._writer.flush()
+
+    def _front_message(self, entry: FrontStats, objectives: Sequence[str]) -> dict:
+        names = self.scenario_genes
+        return {
+            "generation": entry.stats.generation,
+            "objectives": list(objectives),
+            "hypervolume": entry.hypervolume,
+            "evaluations": entry.stats.evaluations,
+            "simulations": entry.stats.simulations,
+            "elapsed_s": entry.stats.elapsed_s,
+            "points": [
+                {
+                    "genes": dict(zip(names, map(float, x), strict=True)),
+                    "objectives": dict(zip(objectives, map(float, f), strict=True)),
+                }
+                for x, f in zip(entry.genes, entry.objectives, strict=True)
+            ],
+        }
 
     def response(
         self,
@@ -381,6 +467,7 @@ class RunLog:
         rate = IMPROVEMENT_RATE_HZ if topic.endswith("/improvement") else RESPONSE_RATE_HZ
         step = max(1, round(1.0 / (rate * dt)))
         genes = dict(genes)
+        signals = _signals(responses, index)
         for k in range(0, len(responses.time_s), step):
             t = float(responses.time_s[k])
             channel.log(
@@ -389,18 +476,17 @@ class RunLog:
                     "generation": generation,
                     "genes": genes,
                     "t": t,
-                    "z1": float(responses.body_disp_m[index, k]),
-                    "z2": float(responses.wheel_disp_m[index, k]),
-                    "z1_acc": float(responses.body_accel_mps2[index, k]),
-                    "travel": float(responses.susp_travel_m[index, k]),
-                    "tire_force": float(responses.tire_force_n[index, k]),
+                    **{name: float(values[k]) for name, values in signals.items()},
                     "road": float(road.elevation_m[k]),
                 },
                 log_time=self.start_ns + round(t * NS),
             )
 
     def replay(self, responses: Responses, index: int, road: roads.RoadInput) -> None:
-        """The 3D replay of one design: road surface, wheel, body and spring."""
+        """The 3D replay of one quarter-car design: road surface, wheel, body and spring
+        (a half car's responses are logged, not yet drawn)."""
+        if not isinstance(responses, Responses):
+            return
         start = self.start_ns
         identity = fm.Quaternion(x=0.0, y=0.0, z=0.0, w=1.0)
         profile_x = road.distance_m[:: max(1, len(road.distance_m) // 4000)]
@@ -492,6 +578,24 @@ class RunLog:
             )
             self._scene.log(fm.SceneUpdate(entities=[spring]), log_time=t_ns)
         self._writer.flush()
+
+
+def _signals(responses: Responses | HalfCarResponses, index: int) -> dict[str, np.ndarray]:
+    """A design's logged signals, (nstep,) each, by their names in the log."""
+    r = responses
+    if isinstance(r, HalfCarResponses):
+        pairs = {
+            "heave": r.heave_m, "pitch": r.pitch_rad, "heave_acc": r.heave_accel_mps2,
+            "pitch_acc": r.pitch_accel_radps2, "seat_acc": r.seat_accel_mps2,
+            "front_travel": r.front_travel_m, "rear_travel": r.rear_travel_m,
+            "front_tire_force": r.front_tire_force_n, "rear_tire_force": r.rear_tire_force_n,
+        }  # fmt: skip
+    else:
+        pairs = {
+            "z1": r.body_disp_m, "z2": r.wheel_disp_m, "z1_acc": r.body_accel_mps2,
+            "travel": r.susp_travel_m, "tire_force": r.tire_force_n,
+        }  # fmt: skip
+    return {name: values[index] for name, values in pairs.items()}
 
 
 def _coil(x: float, z_low: float, z_high: float, turns: int = 6) -> list[fm.Point3]:

@@ -18,12 +18,13 @@ import mujoco
 import numpy as np
 import yaml
 
-from suspga import iso8608, linear, road_files, roads, vehicle
+from suspga import iso8608, kinds, road_files, roads, vehicle
 from suspga.errors import InputError
-from suspga.metrics import BODY_FREQ_METHODS, METRICS
+from suspga.metrics import BODY_FREQ_METHODS
 from suspga.objectives import OBJECTIVES, PAPER_ALPHA, PAPER_LIMITS, ObjectiveSpec
 from suspga.optim.driver import STOP_DEFAULTS, StopRules
 from suspga.optim.ga import MODES, GAParams, params_for
+from suspga.optim.pareto import Constraint, ParetoSpec
 
 INTEGRATORS = {
     "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
@@ -34,13 +35,6 @@ INTEGRATORS = {
 MAX_STEPS = 5_000_000  # one design's run (about 0.6 GB of trajectory); beyond, a typo
 MAX_ALIASES = 100  # YAML aliases per file: no "billion laughs"
 MAX_SCENARIO_BYTES = 1024 * 1024
-
-VEHICLE_DEFAULTS = {
-    "sprung_mass": 1500.0,
-    "unsprung_mass": 50.0,
-    "tire_stiffness": 200000.0,
-    "tire_damping": 876.0,
-}
 
 
 @dataclass(frozen=True)
@@ -117,6 +111,9 @@ class Scenario:
         objective: the objective.
         body_freq: method for ``body_freq_hz``.
         ga: the GA settings.
+        algorithm: ``ga`` (one objective) or ``nsga2`` (a Pareto front).
+        pareto: for ``nsga2``, the objectives, constraints and NSGA-II settings.
+        kind: the vehicle kind its MJCF declares.
         raw: the YAML mapping as read.
     """
 
@@ -131,6 +128,9 @@ class Scenario:
     objective: ObjectiveSpec
     body_freq: str = "spring"
     ga: GASpec = field(default_factory=GASpec)
+    algorithm: str = "ga"
+    pareto: ParetoSpec | None = None
+    kind: kinds.Kind = field(default=kinds.QUARTER_CAR, repr=False, compare=False)
     raw: Mapping[str, Any] = field(default_factory=dict, repr=False, compare=False)
 
     @property
@@ -154,12 +154,14 @@ class Scenario:
         values.update(design or {})
         return values
 
-    def road_input(self) -> roads.RoadInput:
+    def road_input(self, delay_m: float = 0.0) -> roads.RoadInput:
+        """The road on the simulation's time grid, for a wheel ``delay_m`` behind the front."""
         return roads.road_input(
             self.road,
             speed_mps=self.speed_mps,
             timestep_s=self.simulation.timestep_s,
             nstep=self.nstep,
+            delay_m=delay_m,
         )
 
     def build_model(self) -> mujoco.MjModel:
@@ -366,28 +368,26 @@ def from_mapping(data: Any, *, file: str = "<memory>", base_dir: Path = Path()) 
             "objective",
             "metrics",
             "ga",
+            "algorithm",
+            "objectives",
+            "constraints",
+            "nsga2",
         },
     )
     scenario_name = top.string("name", Path(file).stem)
 
-    veh = _Reader(
-        top.raw("vehicle", {}),
-        file,
-        "vehicle",
-        {"model", *VEHICLE_DEFAULTS, "suspension_stiffness", "suspension_damping"},
-    )
+    all_keys = {p.key for k in kinds.KINDS.values() for p in k.parameters.values()}
+    veh = _Reader(top.raw("vehicle", {}), file, "vehicle", {"model", *all_keys})
     model_path = vehicle.resolve_model_path(veh.string("model", "quarter_car"), base_dir=base_dir)
     if not model_path.is_file():
         raise veh.error("model", f"no MJCF file at {model_path}")
-    _check_mjcf(model_path, veh)
-    key_to_param = {p.key: p.name for p in vehicle.PARAMETERS.values()}
-    base = {
-        key_to_param[k]: _physical(veh, k, veh.number(k, default, positive=True))
-        for k, default in VEHICLE_DEFAULTS.items()
-    }
-    for k in ("suspension_stiffness", "suspension_damping"):
-        if veh.has(k):
-            base[key_to_param[k]] = _physical(veh, k, veh.number(k, positive=True))
+    kind = _check_mjcf(model_path, veh)
+    by_key = {p.key: p for p in kind.parameters.values()}
+    veh = _Reader(top.raw("vehicle", {}), file, "vehicle", {"model", *by_key})
+    base = dict(kind.defaults)
+    for key, p in by_key.items():
+        if veh.has(key):
+            base[p.name] = _physical(veh, key, veh.number(key, positive=not p.signed), p)
 
     speed = top.number("speed", positive=True)
     if speed > 150:
@@ -406,18 +406,24 @@ def from_mapping(data: Any, *, file: str = "<memory>", base_dir: Path = Path()) 
     if road is None:
         raise top.error("road", "missing")
 
-    design = _design(top.raw("design"), file) if top.has("design") else None
+    design = _design(top.raw("design"), file, kind) if top.has("design") else None
     if not design:
-        raise top.error("design", "missing (name at least ks and cs with bounds)")
+        raise top.error("design", f"missing (name at least {', '.join(kind.required)} with bounds)")
     names = {g.name for g in design}
-    for required in ("ks", "cs"):
+    for required in kind.required:
         if required not in names and required not in base:
             raise top.error("design", f"{required} is neither a gene nor a vehicle value")
 
-    objective = _objective(top.raw("objective", {}), file)
+    objective = _objective(top.raw("objective", {}), file, kind)
     met = _Reader(top.raw("metrics", {}), file, "metrics", {"body_freq"})
     body_freq = met.choice("body_freq", BODY_FREQ_METHODS, "spring")
     ga = _ga(top.raw("ga", {}), file)
+    algorithm = top.choice("algorithm", ALGORITHMS, "ga")
+    pareto = _pareto(top, file, kind) if algorithm == "nsga2" else None
+    if algorithm == "ga":
+        for key in ("objectives", "constraints", "nsga2"):
+            if top.has(key):
+                raise top.error(key, "only for algorithm: nsga2")
 
     scenario = Scenario(
         name=scenario_name,
@@ -431,6 +437,9 @@ def from_mapping(data: Any, *, file: str = "<memory>", base_dir: Path = Path()) 
         objective=objective,
         body_freq=body_freq,
         ga=ga,
+        algorithm=algorithm,
+        pareto=pareto,
+        kind=kind,
         raw=data,
     )
     _check_run(scenario, top, sim)
@@ -444,21 +453,18 @@ MAX_ROAD_SAMPLES = 20_000_000
 
 
 # beyond these a value is a typo or an attack, not a vehicle (SI units)
-PHYSICAL_LIMITS = {"N/m": 1e10, "N.s/m": 1e9, "kg": 1e6}
+PHYSICAL_LIMITS = {"N/m": 1e10, "N.s/m": 1e9, "kg": 1e6, "kg.m^2": 1e8, "m": 50.0}
 
 
-def _physical(r: _Reader, key: str, value: float, *, unit: str | None = None) -> float:
-    if unit is None:
-        unit = next(p.unit for p in vehicle.PARAMETERS.values() if p.key == key)
-    if value > PHYSICAL_LIMITS[unit]:
-        raise r.error(
-            key, f"{value:g} {unit} is beyond any vehicle (at most {PHYSICAL_LIMITS[unit]:g})"
-        )
+def _physical(r: _Reader, key: str, value: float, parameter: vehicle.Parameter) -> float:
+    limit = PHYSICAL_LIMITS[parameter.unit]
+    if abs(value) > limit:
+        raise r.error(key, f"{value:g} {parameter.unit} is beyond any vehicle (at most {limit:g})")
     return value
 
 
-def _check_mjcf(path: Path, veh: _Reader) -> None:
-    """The MJCF compiles and has every element suspga addresses by name."""
+def _check_mjcf(path: Path, veh: _Reader) -> kinds.Kind:
+    """The MJCF compiles, declares a known kind and has every element suspga addresses."""
     if path.stat().st_size > MAX_SCENARIO_BYTES * 8:
         raise veh.error("model", f"MJCF {path} is larger than {MAX_SCENARIO_BYTES * 8} bytes")
     try:
@@ -466,16 +472,19 @@ def _check_mjcf(path: Path, veh: _Reader) -> None:
     except ValueError as exc:
         first = str(exc).strip().splitlines()[0] if str(exc).strip() else "does not compile"
         raise veh.error("model", f"MJCF {path.name}: {first}"[:300]) from None
+    name = vehicle.kind_of(model)
+    if name not in kinds.KINDS:
+        raise veh.error(
+            "model",
+            f"MJCF {path.name} declares the unknown kind {name!r} "
+            f"(known: {', '.join(kinds.KINDS)})",
+        )
+    kind = kinds.KINDS[name]
     try:
-        for name in (vehicle.SUSPENSION_JOINT, vehicle.WHEEL_JOINT):
-            model.joint(name)
-        model.actuator(vehicle.TIRE_ACTUATOR)
-        for name in (vehicle.SPRUNG_BODY, vehicle.UNSPRUNG_BODY):
-            model.body(name)
-        for name in vehicle.SENSORS:
-            model.sensor(name)
+        kind.check(model)
     except KeyError as exc:
         raise veh.error("model", f"MJCF {path.name} lacks the named element {exc}") from None
+    return kind
 
 
 def _road(data: Any, file: str, base_dir: Path) -> roads.Road:
@@ -559,29 +568,31 @@ def _iso_road(r: _Reader) -> roads.ProfileRoad:
     return roads.ProfileRoad(profile=profile, source=source)
 
 
-def _design(data: Any, file: str) -> tuple[Gene, ...]:
-    r = _Reader(data, file, "design", set(vehicle.PARAMETERS))
+def _design(data: Any, file: str, kind: kinds.Kind) -> tuple[Gene, ...]:
+    r = _Reader(data, file, "design", set(kind.parameters))
     genes = []
     for name, value in r.data.items():
+        p = kind.parameters[name]
         if isinstance(value, list):
             if len(value) != 2:
                 raise r.error(name, f"bounds must be [min, max], got {len(value)} values")
-            unit = vehicle.PARAMETERS[name].unit
-            low = _physical(r, name, _number(value[0], r, name, positive=True), unit=unit)
-            high = _physical(r, name, _number(value[1], r, name, positive=True), unit=unit)
+            low, high = (
+                _physical(r, name, _number(v, r, name, positive=not p.signed), p) for v in value
+            )
             if low > high:
                 raise r.error(name, f"inverted bounds [{low:g}, {high:g}]")
         else:
-            low = high = _physical(
-                r, name, _number(value, r, name, positive=True), unit=vehicle.PARAMETERS[name].unit
-            )
+            low = high = _physical(r, name, _number(value, r, name, positive=not p.signed), p)
         genes.append(Gene(name, low, high))
     return tuple(genes)
 
 
-def _objective(data: Any, file: str) -> ObjectiveSpec:
+def _objective(data: Any, file: str, kind: kinds.Kind) -> ObjectiveSpec:
     r = _Reader(data, file, "objective", {"kind", "alpha", "limits", "metric", "weights"})
-    kind = r.choice("kind", list(OBJECTIVES), "paper")
+    paper = kind is kinds.QUARTER_CAR  # the report's objective is built on quarter-car metrics
+    objective_kind = r.choice("kind", list(OBJECTIVES), "paper" if paper else "metric")
+    if objective_kind == "paper" and not paper:
+        raise r.error("kind", f"paper needs the quarter car's metrics; this is a {kind.name}")
     alpha = PAPER_ALPHA
     if r.has("alpha"):
         raw = r.raw("alpha")
@@ -590,16 +601,18 @@ def _objective(data: Any, file: str) -> ObjectiveSpec:
         alpha = tuple(_number(v, r, "alpha", minimum=0.0) for v in raw)
     lim = _Reader(r.raw("limits", {}), file, "objective.limits", set(PAPER_LIMITS))
     limits = {k: lim.number(k, v, positive=True) for k, v in PAPER_LIMITS.items()}
-    metric = r.choice("metric", list(METRICS), "wk_rms_body_accel")
+    metric = r.choice("metric", list(kind.metrics), kind.default_metric)
     weights: dict[str, float] = {}
     if r.has("weights"):
-        w = _Reader(r.raw("weights"), file, "objective.weights", set(METRICS))
+        w = _Reader(r.raw("weights"), file, "objective.weights", set(kind.metrics))
         weights = {k: w.number(k) for k in w.data}
         if not weights:
             raise r.error("weights", "needs at least one metric")
-    elif kind == "weighted":
+    elif objective_kind == "weighted":
         raise r.error("weights", "missing (metric -> weight)")
-    return ObjectiveSpec(kind=kind, alpha=alpha, limits=limits, metric=metric, weights=weights)
+    return ObjectiveSpec(
+        kind=objective_kind, alpha=alpha, limits=limits, metric=metric, weights=weights
+    )
 
 
 GA_KEYS = {
@@ -655,6 +668,59 @@ def _ga(data: Any, file: str) -> GASpec:
     return GASpec(params=params, seed=seed, stop=stop)
 
 
+ALGORITHMS = ("ga", "nsga2")
+NSGA2_KEYS = {"population", "generations", "seed", "eta_crossover", "eta_mutation", "reference"}
+
+
+def _pareto(top: _Reader, file: str, kind: kinds.Kind) -> ParetoSpec:
+    """The ``objectives``, ``constraints`` and ``nsga2`` sections of an NSGA-II study."""
+    raw = top.raw("objectives")
+    if raw is None:
+        raise top.error("objectives", "missing (a list of metrics to minimise)")
+    if not isinstance(raw, list) or len(raw) < 2:
+        raise top.error("objectives", "must be a list of at least two metric names")
+    for i, name in enumerate(raw):
+        if not isinstance(name, str) or name not in kind.metrics:
+            raise InputError(
+                f"not a {kind.name} metric: {name!r} (metrics: {', '.join(kind.metrics)})"[:300],
+                file=file,
+                key=f"objectives[{i}]",
+            )
+    if len(set(raw)) != len(raw):
+        raise top.error("objectives", "names a metric twice")
+    cons = _Reader(top.raw("constraints", {}), file, "constraints", set(kind.metrics))
+    constraints = []
+    for metric in cons.data:
+        bound = _Reader(cons.raw(metric), file, f"constraints.{metric}", {"min", "max"})
+        low = bound.number("min") if bound.has("min") else None
+        high = bound.number("max") if bound.has("max") else None
+        if low is None and high is None:
+            raise cons.error(metric, "needs min, max or both")
+        if low is not None and high is not None and low > high:
+            raise cons.error(metric, f"min {low:g} is above max {high:g}")
+        constraints.append(Constraint(metric, low, high))
+    r = _Reader(top.raw("nsga2", {}), file, "nsga2", NSGA2_KEYS)
+    reference = None
+    if r.has("reference"):
+        ref = r.raw("reference")
+        if not isinstance(ref, list) or len(ref) != len(raw):
+            raise r.error("reference", f"must be a list of {len(raw)} numbers, one per objective")
+        reference = tuple(_number(v, r, "reference") for v in ref)
+    defaults = ParetoSpec(objectives=tuple(raw))
+    return ParetoSpec(
+        objectives=tuple(raw),
+        constraints=tuple(constraints),
+        population=_whole(r, "population", defaults.population, minimum=4, maximum=MAX_POPULATION),
+        generations=_whole(
+            r, "generations", defaults.generations, minimum=1, maximum=MAX_GENERATIONS
+        ),
+        seed=_whole(r, "seed", 0, minimum=0, maximum=2**63 - 1),
+        eta_crossover=r.number("eta_crossover", defaults.eta_crossover, positive=True),
+        eta_mutation=r.number("eta_mutation", defaults.eta_mutation, positive=True),
+        reference=reference,
+    )
+
+
 def _check_run(scenario: Scenario, top: _Reader, sim: _Reader) -> None:
     """Run length against the road, memory, and integrator stability."""
     dt = scenario.simulation.timestep_s
@@ -688,7 +754,7 @@ def _check_run(scenario: Scenario, top: _Reader, sim: _Reader) -> None:
 def max_stable_timestep(scenario: Scenario) -> float:
     """Largest timestep (s) at which the integrator stays stable over the design space.
 
-    Uses the linear quarter car at every corner of the design bounds. MuJoCo's
+    Uses the kind's linear model at every corner of the design bounds. MuJoCo's
     ``euler``/``implicit*`` integrators treat joint damping implicitly, so the
     limit is the symplectic-Euler bound 2/omega_max on the undamped
     frequencies; ``rk4`` is explicit in everything: |lambda|_max dt < 2.78.
@@ -696,15 +762,17 @@ def max_stable_timestep(scenario: Scenario) -> float:
     corners = [{}]
     for g in scenario.design:
         corners = [{**c, g.name: v} for c in corners for v in {g.low, g.high}]
+    kind = scenario.kind
+    dampers = [n for n, p in kind.parameters.items() if p.unit == "N.s/m"]
     limit = math.inf
     for corner in corners:
         p = scenario.parameters(corner)
         if scenario.simulation.integrator == "rk4":
-            a, _ = linear.quarter_car_matrices(p)
+            a, _ = kind.matrices(p)
             rate = float(np.max(np.abs(np.linalg.eigvals(a))))
             limit = min(limit, 2.78 / rate)
         else:
-            a, _ = linear.quarter_car_matrices({**p, "cs": 0.0, "ct": 0.0})
+            a, _ = kind.matrices({**p, **dict.fromkeys(dampers, 0.0)})
             omega = float(np.max(np.abs(np.linalg.eigvals(a))))
             limit = min(limit, 2.0 / omega)
     return limit

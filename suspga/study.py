@@ -1,4 +1,4 @@
-"""A design study: evaluator + cached problem + GA + run log, wired together.
+"""A design study: evaluator + cached problem + GA or NSGA-II + run log, wired together.
 
 This is the one place where the optimiser meets the log: the log is a listener
 on the cached objective (every individual) and a per-generation callback
@@ -7,8 +7,9 @@ on the cached objective (every individual) and a per-generation callback
 
 from __future__ import annotations
 
+import contextlib
 import json
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -18,11 +19,13 @@ from suspga.errors import InputError
 from suspga.evaluation import Evaluator
 from suspga.executors import make_executor
 from suspga.logreader import RunRecord
+from suspga.optim.baselines import local_search
 from suspga.optim.driver import GAResult, StopRules, run_ga
 from suspga.optim.ga import GAParams, GAState, GeneticAlgorithm
+from suspga.optim.pareto import FrontStats, ParetoResult, ParetoSpec, Penalised, run_nsga2
 from suspga.optim.problem import CachedObjective, DesignSpace
 from suspga.optim.termination import GenerationStats
-from suspga.rollout import Responses
+from suspga.responses import Responses
 from suspga.runlog import RunLog, comparison_designs
 from suspga.scenario import Scenario
 
@@ -80,48 +83,60 @@ def run_study(
     Returns:
         The result. A KeyboardInterrupt propagates after the log is finished.
     """
-    with Evaluator(scen, threads=threads) as evaluator:
-        pool = make_executor(executor, scen, evaluator)
-        space = DesignSpace.from_genes(scen.genes)
-        problem = CachedObjective(pool.evaluate, space)
-        log = None
-        if log_path is not None:
-            log = RunLog(
-                log_path,
-                scen,
-                seed=seed,
-                argv=argv,
-                settings={"ga": params, "stop": stop, "threads": threads},
-            )
+    settings = {"ga": params, "stop": stop, "threads": threads}
+    with _session(scen, threads, executor, log_path, seed, argv, settings) as session:
+        evaluator, space, problem, log = session
         resume = None
         if resume_from is not None:
             resume = _restore(resume_from, problem, space)
             if log is not None:
                 log.carry_over(resume_from, resume[0].generation)
+        callbacks = list(on_generation)
+        if log is not None:
+            callbacks.insert(0, _log_generation(log, evaluator, space))
+        result = run_ga(
+            problem,
+            params,
+            np.random.default_rng(seed),
+            stop=stop,
+            on_generation=callbacks,
+            extra_rules=extra_rules,
+            resume=resume,
+        )
+        if log is not None:
+            _log_final(log, evaluator, space, result)
+        best = space.design(result.best)
+        _, metrics, failure = problem.lookup(result.best)
+    return StudyResult(result, best, metrics, failure, log_path)
+
+
+@contextlib.contextmanager
+def _session(
+    scen: Scenario,
+    threads: int | None,
+    executor: str,
+    log_path: Path | None,
+    seed: int,
+    argv: Sequence[str],
+    settings: dict,
+) -> Iterator[tuple[Evaluator, DesignSpace, CachedObjective, RunLog | None]]:
+    """An optimisation's evaluator, executor, cached problem and (optional) log, every
+    individual going to the log; all are closed on the way out, whatever happens."""
+    with Evaluator(scen, threads=threads) as evaluator:
+        pool = make_executor(executor, scen, evaluator)
+        space = DesignSpace.from_genes(scen.genes)
+        problem = CachedObjective(pool.evaluate, space)
+        log = None
         try:
-            callbacks = list(on_generation)
-            if log is not None:
+            if log_path is not None:
+                log = RunLog(log_path, scen, seed=seed, argv=argv, settings=settings)
                 problem.listeners.append(log.individuals)
-                callbacks.insert(0, _log_generation(log, evaluator, space))
-            result = run_ga(
-                problem,
-                params,
-                np.random.default_rng(seed),
-                stop=stop,
-                on_generation=callbacks,
-                extra_rules=extra_rules,
-                resume=resume,
-            )
-            if log is not None:
-                _log_final(log, evaluator, space, result)
+            yield evaluator, space, problem, log
         finally:
             if log is not None:
                 log.close()
             if pool is not evaluator:
                 pool.close()
-        best = space.design(result.best)
-        _, metrics, failure = problem.lookup(result.best)
-    return StudyResult(result, best, metrics, failure, log_path)
 
 
 def _restore(
@@ -226,3 +241,99 @@ def _log_final(log: RunLog, evaluator: Evaluator, space: DesignSpace, result: GA
             road=evaluator.road,
         )
     log.replay(runs["best"], 0, evaluator.road)
+
+
+@dataclass(frozen=True)
+class ParetoStudyResult:
+    """A finished NSGA-II study.
+
+    Attributes:
+        result: NSGA-II's result (front, history, counts).
+        front: per front point, {"design": genes, "objectives": metric -> value}.
+        weighted: the scenario's single objective's optimum (``objective`` section,
+            the report's weighted sum for the quarter car) under the front's
+            constraints, polished from the front's best point by the local optimiser:
+            {"design", "objectives", "objective", "simulations"}; None if the study
+            stopped early.
+        log_path: the MCAP log, if one was written.
+    """
+
+    result: ParetoResult
+    front: list[dict]
+    weighted: dict | None
+    log_path: Path | None
+
+
+def run_pareto_study(
+    scen: Scenario,
+    spec: ParetoSpec,
+    *,
+    threads: int | None = None,
+    log_path: Path | None = None,
+    argv: Sequence[str] = (),
+    on_generation: Sequence[Callable[[FrontStats], None]] = (),
+    stop_requested: Callable[[], str | None] = lambda: None,
+    executor: str = "local",
+) -> ParetoStudyResult:
+    """Runs NSGA-II on a scenario (``algorithm: nsga2``), logging to ``log_path`` if given.
+
+    The arguments are those of :func:`run_study`; ``spec`` holds the objectives,
+    constraints, population, generations and seed. After the front, the scenario's
+    single objective is minimised from the front's best point (L-BFGS-B, its
+    simulations counted apart) so that the weighted-sum optimum can be set beside it.
+    """
+    settings = {"nsga2": spec, "threads": threads}
+    with _session(scen, threads, executor, log_path, spec.seed, argv, settings) as session:
+        evaluator, space, problem, log = session
+        callbacks = list(on_generation)
+        if log is not None:
+            callbacks.insert(0, lambda entry: log.front(entry, spec.objectives))
+        result = run_nsga2(
+            problem,
+            spec,
+            np.random.default_rng(spec.seed),
+            on_generation=callbacks,
+            stop_requested=stop_requested,
+        )
+        front = [
+            {
+                "design": space.design(x),
+                "objectives": dict(zip(spec.objectives, map(float, f), strict=True)),
+            }
+            for x, f in zip(result.genes, result.objectives, strict=True)
+        ]
+        weighted = None
+        if result.stop_reason == "max_generations" and len(result.genes):
+            weighted = _weighted_optimum(problem, space, result, spec)
+        if log is not None:
+            log.final_front(result, spec.objectives, weighted)
+            if len(result.genes):
+                best = weighted["design"] if weighted else space.design(result.genes[0])
+                log.response(
+                    "/suspga/response/best",
+                    _responses_of(evaluator, best),
+                    0,
+                    best,
+                    generation=result.history[-1].stats.generation,
+                    label="best",
+                    road=evaluator.road,
+                )
+    return ParetoStudyResult(result, front, weighted, log_path)
+
+
+def _weighted_optimum(
+    problem: CachedObjective, space: DesignSpace, result: ParetoResult, spec: ParetoSpec
+) -> dict:
+    """The single objective's optimum under the front's constraints, polished from the
+    front's best point."""
+    scalar = [problem.lookup(x)[0] for x in result.genes]
+    start = result.genes[int(np.argmin(scalar))]
+    before = problem.simulations
+    polished = local_search(Penalised(problem, spec), start)
+    objective, metrics, _ = problem.lookup(polished.best)
+    return {
+        "design": space.design(polished.best),
+        "objectives": {name: metrics[name] for name in spec.objectives},
+        "objective": objective,
+        "simulations": problem.simulations - before,
+    }

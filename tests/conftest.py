@@ -3,10 +3,13 @@
 from __future__ import annotations
 
 import copy
+import io
 import subprocess
 import time
 from pathlib import Path
 
+import matplotlib.image as mpimg
+import numpy as np
 import pytest
 import yaml
 
@@ -107,3 +110,19 @@ def wait_for_generations(
             return done
         time.sleep(poll)
     raise AssertionError(f"the run did not log {n} generations in {timeout:g} s")
+
+
+def run_cli(argv: list[str]) -> tuple[int, str, str]:
+    """Runs ``suspga`` in-process: (exit status, stdout, stderr)."""
+    from suspga.cli import main
+
+    out, err = io.StringIO(), io.StringIO()
+    status = main(argv, out=out, err=err)
+    return status, out.getvalue(), err.getvalue()
+
+
+def assert_png(path: Path) -> None:
+    """A real figure: a PNG of some size with more than a few colours in it."""
+    image = mpimg.imread(path)
+    assert image.shape[0] > 300 and image.shape[1] > 300
+    assert np.unique(image.reshape(-1, image.shape[-1]), axis=0).shape[0] > 20

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import io
 import json
 
 import numpy as np
@@ -11,15 +10,12 @@ import pytest
 from suspga import __version__, linear, metrics, scenario
 from suspga.cli import main
 from suspga.objectives import objective
-from tests.conftest import ROOT
+from tests.conftest import ROOT, run_cli
 
 PAPER_SINE = ROOT / "scenarios" / "paper_sine.yaml"
 
 
-def run(argv):
-    out, err = io.StringIO(), io.StringIO()
-    status = main(argv, out=out, err=err)
-    return status, out.getvalue(), err.getvalue()
+run = run_cli
 
 
 def test_simulate_json_prints_the_table4_quantities():

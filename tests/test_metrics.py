@@ -8,7 +8,7 @@ from scipy import signal
 
 from suspga import comfort, objectives
 from suspga.metrics import ride_metrics
-from suspga.rollout import Responses
+from suspga.responses import Responses
 
 P = {"ks": 71744.0, "cs": 48774.0, "kt": 200000.0, "ct": 876.0, "ms": 1500.0, "mus": 50.0}
 

@@ -10,7 +10,6 @@ import subprocess
 import sys
 from pathlib import Path
 
-import matplotlib.image as mpimg
 import mujoco
 import numpy as np
 import pytest
@@ -18,17 +17,13 @@ import yaml
 from mcap.reader import make_reader
 from mcap_protobuf.decoder import DecoderFactory
 
-from suspga.cli import main
 from suspga.logreader import read_log
-from tests.conftest import DATA, ROOT, wait_for_generations
+from tests.conftest import DATA, ROOT, assert_png, run_cli, wait_for_generations
 
 KNOWN = DATA / "known_optimum.yaml"
 
 
-def run(argv):
-    out, err = io.StringIO(), io.StringIO()
-    status = main(argv, out=out, err=err)
-    return status, out.getvalue(), err.getvalue()
+run = run_cli
 
 
 @pytest.fixture(scope="module")
@@ -152,12 +147,6 @@ def test_layout_paths_exist_in_a_real_log(logged, tmp_path):
     assert layout["configById"]["3D!replay"]["followTf"] == "body"
 
 
-def _assert_png(path: Path) -> None:
-    image = mpimg.imread(path)
-    assert image.shape[0] > 300 and image.shape[1] > 300
-    assert np.unique(image.reshape(-1, image.shape[-1]), axis=0).shape[0] > 20
-
-
 def test_report_figures_and_summary_from_the_log_alone(logged, tmp_path):
     path, payload = logged
     status, out, _ = run(["report", str(path), "--out", str(tmp_path / "rep"), "--json"])
@@ -165,7 +154,7 @@ def test_report_figures_and_summary_from_the_log_alone(logged, tmp_path):
     summary = json.loads(out)
     assert len(summary["figures"]) == 4
     for figure in summary["figures"]:
-        _assert_png(Path(figure))
+        assert_png(Path(figure))
     record = read_log(path)
     assert summary["best"] == record.best["genes"] == payload["best"]
     assert summary["objective"] == record.best["objective"]
@@ -226,7 +215,7 @@ def test_a_killed_run_leaves_a_log_readable_to_its_last_generation(tmp_path):
     status, out, _ = run(["report", str(log), "--out", str(tmp_path / "rep")])
     assert status == 0 and "cut short" in out
     for png in (tmp_path / "rep").glob("*.png"):
-        _assert_png(png)
+        assert_png(png)
 
 
 @pytest.mark.parametrize(
