@@ -24,7 +24,7 @@ road:
   seed: 8608
 speed: 25.0                       # m/s = 90 km/h
 simulation:
-  timestep: 0.0005                # s
+  timestep: 0.00025               # s: 0.5 ms is 0.6 % off the exact solution here, 0.25 ms 0.3 %
 design:                           # per axle; both axles' springs and dampers are free
   ks_f: [15000, 80000]            # N/m
   cs_f: [1000, 8000]              # N.s/m

@@ -924,3 +924,7 @@ def main(
     except KeyboardInterrupt:
         err.write("suspga: interrupted\n")
         return 130
+    except BrokenPipeError:  # the reader went away (`suspga report ... | head`): stop quietly
+        if out is sys.stdout:
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0

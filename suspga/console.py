@@ -6,6 +6,8 @@ import math
 from collections.abc import Mapping, Sequence
 from typing import IO
 
+import numpy as np
+
 from suspga.kinds import KINDS
 from suspga.optim.termination import GenerationStats
 
@@ -84,14 +86,18 @@ class Progress:
             self.stream.flush()
 
 
-def front_table(out: IO[str], front: Sequence[Mapping], weighted: Mapping | None = None) -> None:
-    """A Pareto front, one design per line (genes, then objectives), sorted as given,
-    and the single-objective optimum below it if there is one.
+def front_table(
+    out: IO[str], front: Sequence[Mapping], weighted: Mapping | None = None, *, rows: int = 21
+) -> None:
+    """A Pareto front, one design per line (genes, then objectives), in the order given
+    (at most ``rows`` of them, evenly spread, ends included), and the single-objective
+    optimum below it if there is one.
 
     Args:
         out: where to write.
         front: points {"design": gene -> value, "objectives": metric -> value}.
         weighted: {"design", "objectives", "objective", "simulations"} or None.
+        rows: most designs to print.
     """
     if not front:
         out.write("\nPareto front: empty (no feasible design)\n")
@@ -106,14 +112,16 @@ def front_table(out: IO[str], front: Sequence[Mapping], weighted: Mapping | None
             + "\n"
         )
 
+    shown = sorted({round(i) for i in np.linspace(0, len(front) - 1, min(rows, len(front)))})
+    note = "" if len(shown) == len(front) else f"; {len(shown)} shown, --json for all"
     out.write(
-        f"\nPareto front ({len(front)} designs)\n"
+        f"\nPareto front ({len(front)} designs{note})\n"
         + "".join(f"{n:>12}" for n in genes)
         + "".join(f"{o:>{width}}" for o in objectives)
         + "\n"
     )
-    for point in front:
-        out.write(row(point))
+    for i in shown:
+        out.write(row(front[i]))
     if weighted:
         out.write(
             f"\nsingle-objective optimum under the same constraints (objective "

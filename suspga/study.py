@@ -223,12 +223,10 @@ def _log_final(log: RunLog, evaluator: Evaluator, space: DesignSpace, result: GA
     best = space.design(result.best)
     others = comparison_designs(best, space.design(space.low), space.design(space.high))
     generation = result.history[-1].generation
-    comparison = evaluator.responses([others["harder"], others["softer"]])
-    runs = {
-        "best": _responses_of(evaluator, best),
-        "harder": comparison.row(0),
-        "softer": comparison.row(1),
-    }
+    runs = {"best": _responses_of(evaluator, best)}
+    if others["harder"] != best:  # the report's harder design exists for ks, cs genes
+        comparison = evaluator.responses([others["harder"], others["softer"]])
+        runs |= {"harder": comparison.row(0), "softer": comparison.row(1)}
     designs = {"best": best, **others}
     for label, responses in runs.items():
         log.response(

@@ -4,16 +4,19 @@ against two quarter cars, body modes against MuJoCo's own linearisation."""
 from __future__ import annotations
 
 import copy
+import json
+from pathlib import Path
 
 import mujoco
 import numpy as np
 import pytest
 import scipy.linalg
+import yaml
 
 from suspga import kinds, linear, metrics, scenario, vehicle
 from suspga.errors import InputError
 from suspga.evaluation import Evaluator
-from tests.conftest import sine_mapping
+from tests.conftest import ROOT, assert_png, run_cli, sine_mapping
 
 TOL = 0.005  # 0.5 %
 
@@ -218,3 +221,53 @@ def test_half_car_bad_input_names_the_key(change, key):
     with pytest.raises(InputError) as info:
         scenario.from_mapping(half_mapping(**change), file="half.yaml")
     assert info.value.key == key
+
+
+def test_any_named_parameter_is_a_gene_wheelbase_and_seat_included():
+    # a and xs as genes: each design gets its own rear-wheel delay and seat point
+    data = half_mapping(
+        design={
+            "ks_f": [15000, 80000],
+            "cs_f": [1000, 8000],
+            "ks_r": 30000.0,
+            "cs_r": 2500.0,
+            "a": [0.9, 1.6],
+            "xs": [-1.0, 1.0],
+        }
+    )
+    scen = scenario.from_mapping(data)
+    assert [g.name for g in scen.genes] == ["ks_f", "cs_f", "a", "xs"]
+    designs = [
+        {"ks_f": 20000.0, "cs_f": 1500.0, "a": 0.9, "xs": -1.0},
+        {"ks_f": 70000.0, "cs_f": 6000.0, "a": 1.6, "xs": 1.0},
+        {"ks_f": 40000.0, "cs_f": 3000.0, "a": 1.25, "xs": 0.0},
+    ]
+    worst = _worst(scen, designs)
+    bad = {k: v for k, v in worst.items() if v > TOL}
+    assert not bad, f"relative errors above 0.5 %: {bad}"
+
+
+def test_ga_optimises_a_half_car_and_reports_it(tmp_path):
+    data = half_mapping(ga={"population": 6, "generations": 2, "seed": 4})
+    data["road"]["length"] = 60.0
+    path = tmp_path / "half.yaml"
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    log = tmp_path / "half.mcap"
+    status, out, err = run_cli(["optimize", str(path), "--json", "--log", str(log), "--quiet"])
+    assert status == 0, err
+    payload = json.loads(out)
+    assert set(payload["best"]) == {"ks_f", "cs_f", "ks_r", "cs_r"}
+    assert payload["objective"] == payload["metrics"]["wk_rms_seat_accel"]
+    status, out, err = run_cli(["report", str(log), "--out", str(tmp_path / "r"), "--json"])
+    assert status == 0, err
+    figures = json.loads(out)["figures"]
+    assert {Path(f).name for f in figures} == {"fig6_7_convergence.png", "half_car_responses.png"}
+    for figure in figures:
+        assert_png(Path(figure))
+
+
+@pytest.mark.parametrize("path", sorted((ROOT / "scenarios").glob("*.yaml")), ids=lambda p: p.name)
+def test_every_shipped_scenario_loads(path):
+    scen = scenario.load(path)
+    assert scen.genes
+    assert (scen.algorithm == "nsga2") == (scen.pareto is not None)
