@@ -126,3 +126,18 @@ def assert_png(path: Path) -> None:
     image = mpimg.imread(path)
     assert image.shape[0] > 300 and image.shape[1] > 300
     assert np.unique(image.reshape(-1, image.shape[-1]), axis=0).shape[0] > 20
+
+
+def optimize_and_report(folder: Path, data: dict) -> tuple[dict, Path, dict]:
+    """Writes a scenario, runs ``suspga optimize --json`` with a log, then ``suspga report
+    --json`` on that log: (optimize's JSON, the log, report's JSON). Asserts both succeed."""
+    import json
+
+    path = write_scenario(folder, data)
+    log = folder / "run.mcap"
+    status, out, err = run_cli(["optimize", str(path), "--json", "--log", str(log), "--quiet"])
+    assert status == 0, err
+    payload = json.loads(out)
+    status, out, err = run_cli(["report", str(log), "--out", str(folder / "report"), "--json"])
+    assert status == 0, err
+    return payload, log, json.loads(out)

@@ -4,19 +4,17 @@ against two quarter cars, body modes against MuJoCo's own linearisation."""
 from __future__ import annotations
 
 import copy
-import json
 from pathlib import Path
 
 import mujoco
 import numpy as np
 import pytest
 import scipy.linalg
-import yaml
 
 from suspga import kinds, linear, metrics, scenario, vehicle
 from suspga.errors import InputError
 from suspga.evaluation import Evaluator
-from tests.conftest import ROOT, assert_png, run_cli, sine_mapping
+from tests.conftest import ROOT, assert_png, optimize_and_report, sine_mapping
 
 TOL = 0.005  # 0.5 %
 
@@ -250,17 +248,10 @@ def test_any_named_parameter_is_a_gene_wheelbase_and_seat_included():
 def test_ga_optimises_a_half_car_and_reports_it(tmp_path):
     data = half_mapping(ga={"population": 6, "generations": 2, "seed": 4})
     data["road"]["length"] = 60.0
-    path = tmp_path / "half.yaml"
-    path.write_text(yaml.safe_dump(data, sort_keys=False))
-    log = tmp_path / "half.mcap"
-    status, out, err = run_cli(["optimize", str(path), "--json", "--log", str(log), "--quiet"])
-    assert status == 0, err
-    payload = json.loads(out)
+    payload, _, summary = optimize_and_report(tmp_path, data)
     assert set(payload["best"]) == {"ks_f", "cs_f", "ks_r", "cs_r"}
     assert payload["objective"] == payload["metrics"]["wk_rms_seat_accel"]
-    status, out, err = run_cli(["report", str(log), "--out", str(tmp_path / "r"), "--json"])
-    assert status == 0, err
-    figures = json.loads(out)["figures"]
+    figures = summary["figures"]
     assert {Path(f).name for f in figures} == {"fig6_7_convergence.png", "half_car_responses.png"}
     for figure in figures:
         assert_png(Path(figure))

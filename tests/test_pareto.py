@@ -26,7 +26,7 @@ from suspga.optim.pareto import (
     run_nsga2,
 )
 from suspga.optim.problem import CachedObjective, DesignSpace
-from tests.conftest import ROOT, assert_png, run_cli
+from tests.conftest import ROOT, assert_png, optimize_and_report, run_cli
 from tests.test_half_car import half_mapping
 
 PARETO = yaml.safe_load((ROOT / "scenarios" / "quarter_car_pareto.yaml").read_text())
@@ -237,16 +237,9 @@ def test_half_car_nsga2_study_and_its_report(tmp_path):
         nsga2={"population": 8, "generations": 2, "seed": 2},
     )
     data["road"]["length"] = 60.0
-    path = tmp_path / "half.yaml"
-    path.write_text(yaml.safe_dump(data, sort_keys=False))
-    log = tmp_path / "half.mcap"
-    status, out, err = run_cli(["optimize", str(path), "--json", "--log", str(log), "--quiet"])
-    assert status == 0, err
-    payload = json.loads(out)
+    payload, log, summary = optimize_and_report(tmp_path, data)
     assert set(payload["front"][0]["design"]) == {"ks_f", "cs_f", "ks_r", "cs_r"}
-    status, out, err = run_cli(["report", str(log), "--out", str(tmp_path / "r"), "--json"])
-    assert status == 0, err
-    names = {Path(f).name for f in json.loads(out)["figures"]}
+    names = {Path(f).name for f in summary["figures"]}
     assert {"pareto_front.png", "hypervolume.png", "half_car_responses.png"} <= names
     series = read_log(log).responses["best"]
     assert {"heave", "pitch", "seat_acc", "front_travel", "rear_travel"} <= set(series)
