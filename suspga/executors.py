@@ -19,6 +19,8 @@ evaluator and a map over chunks.
 
 from __future__ import annotations
 
+import contextlib
+import hashlib
 import itertools
 from collections.abc import Mapping, Sequence
 
@@ -76,11 +78,19 @@ def _worker_plugin_class():
     return EvaluatorPlugin
 
 
-def evaluate_chunk(designs: Sequence[Mapping[str, float]]) -> tuple[dict, tuple]:
-    """A Dask task: one chunk of designs on this worker's evaluator."""
+def plugin_name(scen: Scenario) -> str:
+    """The worker plugin's name for one scenario: a cluster that outlives a run may
+    hold the evaluators of several scenarios, and a task must use its own."""
+    import cloudpickle
+
+    return f"{PLUGIN_NAME}-{hashlib.sha256(cloudpickle.dumps(scen)).hexdigest()[:16]}"
+
+
+def evaluate_chunk(designs: Sequence[Mapping[str, float]], plugin: str) -> tuple[dict, tuple]:
+    """A Dask task: one chunk of designs on this worker's evaluator of the scenario."""
     from distributed import get_worker
 
-    evaluator = get_worker().plugins[PLUGIN_NAME].evaluator
+    evaluator = get_worker().plugins[plugin].evaluator
     result = evaluator.evaluate(designs)
     return dict(result.metrics), result.failure
 
@@ -122,7 +132,8 @@ class DaskExecutor:
             raise InputError(
                 f"cannot reach the Dask scheduler ({exc})", file="--executor"
             ) from None
-        self.client.register_plugin(_worker_plugin_class()(scen), name=PLUGIN_NAME)
+        self.plugin = plugin_name(scen)
+        self.client.register_plugin(_worker_plugin_class()(scen), name=self.plugin)
 
     @property
     def workers(self) -> int:
@@ -134,7 +145,7 @@ class DaskExecutor:
         nchunk = max(1, min(len(designs), self.chunks_per_worker * max(1, self.workers)))
         bounds = np.linspace(0, len(designs), nchunk + 1).round().astype(int)
         chunks = [designs[a:b] for a, b in itertools.pairwise(bounds) if b > a]
-        futures = self.client.map(evaluate_chunk, chunks, pure=False, retries=2)
+        futures = self.client.map(evaluate_chunk, chunks, plugin=self.plugin, pure=False, retries=2)
         parts = self.client.gather(futures)
         metrics = {name: np.concatenate([p[0][name] for p in parts]) for name in parts[0][0]}
         failure = tuple(f for p in parts for f in p[1])
@@ -143,6 +154,10 @@ class DaskExecutor:
     def close(self) -> None:
         client = getattr(self, "client", None)
         if client is not None:
+            if self.cluster is None and getattr(self, "plugin", None):
+                # a cluster that outlives the run: free this scenario's evaluators
+                with contextlib.suppress(Exception):
+                    client.unregister_worker_plugin(self.plugin)
             client.close()
         if self.cluster is not None:
             self.cluster.close()

@@ -149,6 +149,29 @@ def test_external_cluster_run_equals_local_run(cluster):
         assert local[key] == remote[key], key
 
 
+def test_half_car_nsga2_on_the_cluster_equals_local(cluster, tmp_path):
+    from tests.conftest import write_scenario
+    from tests.test_half_car import half_mapping
+
+    data = half_mapping(
+        algorithm="nsga2",
+        objectives=["wk_rms_seat_accel", "rms_rear_dynamic_tire_load_ratio"],
+        nsga2={"population": 8, "generations": 2, "seed": 5},
+    )
+    data["road"]["length"] = 40.0
+    path = write_scenario(tmp_path, data)
+    outs = []
+    for extra in ([], ["--executor", f"dask://{cluster}"]):
+        out = io.StringIO()
+        args = ["optimize", str(path), "--json", "--quiet", "--no-log", *extra]
+        err = io.StringIO()
+        assert main(args, out=out, err=err) == 0, err.getvalue()
+        outs.append(json.loads(out.getvalue()))
+    local, remote = outs
+    for key in ("front", "hypervolume", "evaluations", "simulations", "weighted_optimum"):
+        assert local[key] == remote[key], key
+
+
 def test_a_worker_killed_mid_generation_loses_no_individual(cluster):
     scen = scenario.load(KNOWN)
     batch = designs(400, seed=1)
