@@ -5,7 +5,7 @@ Four runs as in the report: population 100, 200, 300, 300 with generation limits
 Prints generations, evaluations (population x generations, as the report counts
 them), simulations (after the cache), wall time, the optimum and its two measures.
 
-Run: python benchmarks/reproduce_tables.py [SCENARIO] [--runs 4]
+Run: python benchmarks/reproduce_tables.py [SCENARIO] [--runs 4 | --only 3 4]
 """
 
 from __future__ import annotations
@@ -29,12 +29,15 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("scenario", nargs="?", default=str(ROOT / "scenarios" / "paper_pa42.yaml"))
     parser.add_argument("--runs", type=int, default=len(RUNS), help="how many of the four runs")
+    parser.add_argument("--only", type=int, nargs="+", help="run just these (1-4), e.g. --only 3 4")
     args = parser.parse_args()
+    chosen = args.only or list(range(1, args.runs + 1))
     scen = scenario.load(args.scenario)
     rows = []
     with Evaluator(scen) as ev:
         space = DesignSpace.from_genes(scen.genes)
-        for run, (population, gmax) in enumerate(RUNS[: args.runs], start=1):
+        for run in chosen:
+            population, gmax = RUNS[run - 1]
             problem = CachedObjective(ev.evaluate, space)
             params = params_for("gaot", population=population, generations=gmax)
             result = run_ga(problem, params, np.random.default_rng(run), stop=STOP_DEFAULTS["gaot"])
