@@ -462,6 +462,11 @@ def _resume_settings(
     record = logreader.read_log(args.resume)
     try:
         settings = json.loads(record.metadata["settings"])
+        if "nsga2" in settings:
+            raise InputError(
+                "only GA runs resume; an NSGA-II run is rerun (same seed, same front)",
+                file=source,
+            )
         params = GAParams(**settings["ga"])
         stop = StopRules(**settings["stop"])
         seed = int(record.metadata["seed"])

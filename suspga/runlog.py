@@ -482,102 +482,153 @@ class RunLog:
                 log_time=self.start_ns + round(t * NS),
             )
 
-    def replay(self, responses: Responses, index: int, road: roads.RoadInput) -> None:
-        """The 3D replay of one quarter-car design: road surface, wheel, body and spring
-        (a half car's responses are logged, not yet drawn)."""
-        if not isinstance(responses, Responses):
-            return
+    def replay(
+        self,
+        responses: Responses | HalfCarResponses,
+        index: int,
+        road: roads.RoadInput,
+        params: Mapping[str, float] | None = None,
+    ) -> None:
+        """The 3D replay of one design at ``REPLAY_RATE_HZ``: the road surface, the
+        wheels, the body (heaving, and pitching for a half car) and the springs.
+
+        Args:
+            responses: the design's responses (``index`` selects it).
+            index: which row of ``responses``.
+            road: the front wheel's road input.
+            params: the design's full parameters (a half car's a and b), if a half car.
+        """
         start = self.start_ns
-        identity = fm.Quaternion(x=0.0, y=0.0, z=0.0, w=1.0)
-        profile_x = road.distance_m[:: max(1, len(road.distance_m) // 4000)]
-        profile_z = np.interp(profile_x, road.distance_m, road.elevation_m)
-        surface = fm.SceneEntity(
-            frame_id="world",
-            id="road",
-            lines=[
-                fm.LinePrimitive(
-                    type=fm.LinePrimitiveLineType.LineStrip,
-                    pose=fm.Pose(position=fm.Vector3(x=0.0, y=0.0, z=0.0), orientation=identity),
-                    thickness=0.05,
-                    scale_invariant=False,
-                    points=[
-                        fm.Point3(x=float(x), y=0.0, z=float(z))
-                        for x, z in zip(profile_x, profile_z, strict=True)
-                    ],
-                    color=fm.Color(r=0.3, g=0.3, b=0.3, a=1.0),
-                )
-            ],
+        self._scene.log(fm.SceneUpdate(entities=[_road_entity(road)]), log_time=start)
+        half = isinstance(responses, HalfCarResponses)
+        if half:
+            a, b = float(params["a"]), float(params["b"])
+            wheels = {"front_wheel": (0.0, responses.front_wheel_disp_m, a),
+                      "rear_wheel": (-(a + b), responses.rear_wheel_disp_m, -b)}  # fmt: skip
+            bottom = 0.35  # the body's underside above the CG, as drawn
+            body = _body_entity(a + b + 1.4, 0.35, bottom)
+        else:
+            wheels = {"wheel": (0.0, responses.wheel_disp_m, 0.0)}
+            bottom = -0.15
+            body = _body_entity(1.2, 0.3, bottom)
+        self._scene.log(
+            fm.SceneUpdate(entities=[*(_wheel_entity(w) for w in wheels), body]), log_time=start
         )
-        wheel_radius, body_height = 0.3, 0.9
-        wheel = fm.SceneEntity(
-            frame_id="wheel",
-            id="wheel",
-            frame_locked=True,
-            cylinders=[
-                fm.CylinderPrimitive(
-                    pose=fm.Pose(
-                        position=fm.Vector3(x=0.0, y=0.0, z=0.0),
-                        orientation=fm.Quaternion(x=0.7071068, y=0.0, z=0.0, w=0.7071068),
-                    ),
-                    size=fm.Vector3(x=0.6, y=0.6, z=0.2),
-                    bottom_scale=1.0,
-                    top_scale=1.0,
-                    color=fm.Color(r=0.1, g=0.1, b=0.1, a=1.0),
-                )
-            ],
-        )
-        body = fm.SceneEntity(
-            frame_id="body",
-            id="body",
-            frame_locked=True,
-            cubes=[
-                fm.CubePrimitive(
-                    pose=fm.Pose(position=fm.Vector3(x=0.0, y=0.0, z=0.0), orientation=identity),
-                    size=fm.Vector3(x=1.2, y=0.8, z=0.3),
-                    color=fm.Color(r=0.55, g=0.6, b=0.7, a=1.0),
-                )
-            ],
-        )
-        self._scene.log(fm.SceneUpdate(entities=[surface, wheel, body]), log_time=start)
         dt = float(road.time_s[1] - road.time_s[0])
         step = max(1, round(1.0 / (REPLAY_RATE_HZ * dt)))
         for k in range(0, road.nstep, step):
             t_ns = start + round(float(road.time_s[k]) * NS)
             x = float(road.distance_m[k])
-            z_wheel = wheel_radius + float(responses.wheel_disp_m[index, k])
-            z_body = wheel_radius + body_height + float(responses.body_disp_m[index, k])
-            self._tf.log(
-                fm.FrameTransforms(
-                    transforms=[
-                        fm.FrameTransform(
-                            parent_frame_id="world",
-                            child_frame_id=name,
-                            translation=fm.Vector3(x=x, y=0.0, z=z),
-                            rotation=identity,
-                        )
-                        for name, z in (("wheel", z_wheel), ("body", z_body))
+            if half:  # the CG a behind the front wheel, the body level with the wheels
+                pitch = float(responses.pitch_rad[index, k])
+                body_x, body_z = x - a, WHEEL_RADIUS + float(responses.heave_m[index, k])
+            else:  # the body above the wheel
+                pitch = 0.0
+                body_x = x
+                body_z = WHEEL_RADIUS + BODY_HEIGHT + float(responses.body_disp_m[index, k])
+            transforms = [_transform("body", body_x, body_z, pitch)]
+            coils = []
+            for name, (offset, disp, arm) in wheels.items():
+                z_wheel = WHEEL_RADIUS + float(disp[index, k])
+                transforms.append(_transform(name, x + offset, z_wheel, 0.0))
+                # the spring's top: the body's underside above the axle (pitch > 0: nose down)
+                top = body_z + bottom * np.cos(pitch) - arm * np.sin(pitch)
+                coils.append(_coil(x + offset, z_wheel, top))
+            self._tf.log(fm.FrameTransforms(transforms=transforms), log_time=t_ns)
+            self._scene.log(
+                fm.SceneUpdate(
+                    entities=[
+                        _line_entity(f"spring_{i}", points, (0.85, 0.6, 0.2), 0.06)
+                        for i, points in enumerate(coils)
                     ]
                 ),
                 log_time=t_ns,
             )
-            spring = fm.SceneEntity(
-                frame_id="world",
-                id="spring",
-                lines=[
-                    fm.LinePrimitive(
-                        type=fm.LinePrimitiveLineType.LineStrip,
-                        pose=fm.Pose(
-                            position=fm.Vector3(x=0.0, y=0.0, z=0.0), orientation=identity
-                        ),
-                        thickness=0.06,
-                        scale_invariant=False,
-                        points=_coil(x, z_wheel, z_body - 0.15),
-                        color=fm.Color(r=0.85, g=0.6, b=0.2, a=1.0),
-                    )
-                ],
-            )
-            self._scene.log(fm.SceneUpdate(entities=[spring]), log_time=t_ns)
         self._writer.flush()
+
+
+WHEEL_RADIUS = 0.3  # m, as drawn and as in the MJCF
+BODY_HEIGHT = 0.9  # m, the quarter car's body above its wheel centre, as drawn
+_IDENTITY = fm.Quaternion(x=0.0, y=0.0, z=0.0, w=1.0)
+_ORIGIN = fm.Pose(position=fm.Vector3(x=0.0, y=0.0, z=0.0), orientation=_IDENTITY)
+
+
+def _transform(frame: str, x: float, z: float, pitch: float) -> fm.FrameTransform:
+    """A frame at (x, 0, z) in the world, rotated by ``pitch`` about y (rad)."""
+    return fm.FrameTransform(
+        parent_frame_id="world",
+        child_frame_id=frame,
+        translation=fm.Vector3(x=x, y=0.0, z=z),
+        rotation=fm.Quaternion(
+            x=0.0, y=float(np.sin(pitch / 2)), z=0.0, w=float(np.cos(pitch / 2))
+        ),
+    )
+
+
+def _line_entity(
+    name: str, points: list[fm.Point3], rgb: tuple[float, float, float], thickness: float
+) -> fm.SceneEntity:
+    return fm.SceneEntity(
+        frame_id="world",
+        id=name,
+        lines=[
+            fm.LinePrimitive(
+                type=fm.LinePrimitiveLineType.LineStrip,
+                pose=_ORIGIN,
+                thickness=thickness,
+                scale_invariant=False,
+                points=points,
+                color=fm.Color(r=rgb[0], g=rgb[1], b=rgb[2], a=1.0),
+            )
+        ],
+    )
+
+
+def _road_entity(road: roads.RoadInput) -> fm.SceneEntity:
+    """The road surface under the front wheel's path (at most about 4,000 points)."""
+    x = road.distance_m[:: max(1, len(road.distance_m) // 4000)]
+    z = np.interp(x, road.distance_m, road.elevation_m)
+    points = [fm.Point3(x=float(a), y=0.0, z=float(b)) for a, b in zip(x, z, strict=True)]
+    return _line_entity("road", points, (0.3, 0.3, 0.3), 0.05)
+
+
+def _wheel_entity(frame: str) -> fm.SceneEntity:
+    return fm.SceneEntity(
+        frame_id=frame,
+        id=frame,
+        frame_locked=True,
+        cylinders=[
+            fm.CylinderPrimitive(
+                pose=fm.Pose(
+                    position=fm.Vector3(x=0.0, y=0.0, z=0.0),
+                    orientation=fm.Quaternion(x=0.7071068, y=0.0, z=0.0, w=0.7071068),
+                ),
+                size=fm.Vector3(x=2 * WHEEL_RADIUS, y=2 * WHEEL_RADIUS, z=0.2),
+                bottom_scale=1.0,
+                top_scale=1.0,
+                color=fm.Color(r=0.1, g=0.1, b=0.1, a=1.0),
+            )
+        ],
+    )
+
+
+def _body_entity(length: float, height: float, bottom: float) -> fm.SceneEntity:
+    """The body: a box ``length`` x 0.8 x ``height`` m whose underside is ``bottom`` m
+    above its frame (the quarter car's frame at its centre: bottom = -height/2)."""
+    return fm.SceneEntity(
+        frame_id="body",
+        id="body",
+        frame_locked=True,
+        cubes=[
+            fm.CubePrimitive(
+                pose=fm.Pose(
+                    position=fm.Vector3(x=0.0, y=0.0, z=bottom + height / 2), orientation=_IDENTITY
+                ),
+                size=fm.Vector3(x=length, y=0.8, z=height),
+                color=fm.Color(r=0.55, g=0.6, b=0.7, a=1.0),
+            )
+        ],
+    )
 
 
 def _signals(responses: Responses | HalfCarResponses, index: int) -> dict[str, np.ndarray]:

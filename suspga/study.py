@@ -238,7 +238,7 @@ def _log_final(log: RunLog, evaluator: Evaluator, space: DesignSpace, result: GA
             label=label,
             road=evaluator.road,
         )
-    log.replay(runs["best"], 0, evaluator.road)
+    log.replay(runs["best"], 0, evaluator.road, evaluator.scenario.parameters(best))
 
 
 @dataclass(frozen=True)
@@ -307,15 +307,17 @@ def run_pareto_study(
             log.final_front(result, spec.objectives, weighted)
             if len(result.genes):
                 best = weighted["design"] if weighted else space.design(result.genes[0])
+                responses = _responses_of(evaluator, best)
                 log.response(
                     "/suspga/response/best",
-                    _responses_of(evaluator, best),
+                    responses,
                     0,
                     best,
                     generation=result.history[-1].stats.generation,
                     label="best",
                     road=evaluator.road,
                 )
+                log.replay(responses, 0, evaluator.road, scen.parameters(best))
     return ParetoStudyResult(result, front, weighted, log_path)
 
 

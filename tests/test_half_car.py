@@ -10,10 +10,13 @@ import mujoco
 import numpy as np
 import pytest
 import scipy.linalg
+from mcap.reader import make_reader
+from mcap_protobuf.decoder import DecoderFactory
 
 from suspga import kinds, linear, metrics, scenario, vehicle
 from suspga.errors import InputError
 from suspga.evaluation import Evaluator
+from suspga.logreader import read_log
 from tests.conftest import ROOT, assert_png, optimize_and_report, sine_mapping
 
 TOL = 0.005  # 0.5 %
@@ -248,13 +251,27 @@ def test_any_named_parameter_is_a_gene_wheelbase_and_seat_included():
 def test_ga_optimises_a_half_car_and_reports_it(tmp_path):
     data = half_mapping(ga={"population": 6, "generations": 2, "seed": 4})
     data["road"]["length"] = 60.0
-    payload, _, summary = optimize_and_report(tmp_path, data)
+    payload, log, summary = optimize_and_report(tmp_path, data)
     assert set(payload["best"]) == {"ks_f", "cs_f", "ks_r", "cs_r"}
     assert payload["objective"] == payload["metrics"]["wk_rms_seat_accel"]
     figures = summary["figures"]
     assert {Path(f).name for f in figures} == {"fig6_7_convergence.png", "half_car_responses.png"}
     for figure in figures:
         assert_png(Path(figure))
+    # the 3D replay: the body pitches as the logged pitch, the rear wheel a + b behind
+    with log.open("rb") as handle:
+        reader = make_reader(handle, validate_crcs=True, decoder_factories=[DecoderFactory()])
+        frames = [m for _, _, _, m in reader.iter_decoded_messages(topics=["/tf"])]
+    best = read_log(log).responses["best"]
+    p = scenario.from_mapping(data).parameters(payload["best"])
+    assert len(frames) == 50 * 3 + 1  # 3 s at 50 Hz, both ends
+    for k in (0, 60, 150):
+        tf = {t.child_frame_id: t for t in frames[k].transforms}
+        assert set(tf) == {"body", "front_wheel", "rear_wheel"}
+        pitch = np.interp(k / 50.0, best["t"], best["pitch"])  # the log keeps 200 Hz
+        assert 2 * np.arcsin(tf["body"].rotation.y) == pytest.approx(pitch, abs=1e-9)
+        gap = tf["front_wheel"].translation.x - tf["rear_wheel"].translation.x
+        assert gap == pytest.approx(p["a"] + p["b"], rel=1e-12)
 
 
 @pytest.mark.parametrize("path", sorted((ROOT / "scenarios").glob("*.yaml")), ids=lambda p: p.name)

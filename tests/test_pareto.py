@@ -6,6 +6,9 @@ from __future__ import annotations
 import copy
 import itertools
 import json
+import signal
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -26,7 +29,7 @@ from suspga.optim.pareto import (
     run_nsga2,
 )
 from suspga.optim.problem import CachedObjective, DesignSpace
-from tests.conftest import ROOT, assert_png, optimize_and_report, run_cli
+from tests.conftest import ROOT, assert_png, optimize_and_report, run_cli, wait_for_generations
 from tests.test_half_car import half_mapping
 
 PARETO = yaml.safe_load((ROOT / "scenarios" / "quarter_car_pareto.yaml").read_text())
@@ -198,6 +201,13 @@ def test_log_holds_the_fronts_and_report_draws_them(study, tmp_path):
     assert summary["hypervolume"] == pytest.approx(payload["hypervolume"])
 
 
+def test_resume_of_an_nsga2_log_is_a_clear_error(study):
+    _, log, _ = study
+    status, out, err = run_cli(["optimize", "--resume", str(log)])
+    assert status == 2 and out == ""
+    assert "only GA runs resume" in err and "Traceback" not in err
+
+
 def test_same_seed_same_front_whatever_the_threads():
     scen = scenario.from_mapping(
         pareto_mapping(nsga2={"population": 12, "generations": 4, "seed": 9})
@@ -262,3 +272,31 @@ def test_bad_pareto_input_names_the_key(change, key):
     with pytest.raises(InputError) as info:
         scenario.from_mapping(pareto_mapping(**change), file="p.yaml")
     assert info.value.key == key
+
+
+def test_sigterm_stops_nsga2_after_a_generation_and_finishes_the_log(tmp_path):
+    data = pareto_mapping(nsga2={"population": 24, "generations": 200, "seed": 1})
+    path = tmp_path / "long.yaml"
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    log = tmp_path / "stopped.mcap"
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "suspga", "optimize", str(path), "--log", str(log), "--quiet"],
+        cwd=ROOT,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        wait_for_generations(log, proc, 2)
+        proc.send_signal(signal.SIGTERM)
+        out, err = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 143
+    assert "terminated" in err and "Traceback" not in err
+    assert "Pareto front" in out
+    record = read_log(log)
+    assert record.complete and 2 <= len(record.fronts) < 200
+    assert record.final_front is not None and record.final_front["points"]
+    assert record.final_front["weighted_optimum"] is None  # not polished after a stop
