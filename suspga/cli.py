@@ -26,6 +26,7 @@ from suspga import (
     __version__,
     console,
     executors,
+    foxglove_layout,
     iri,
     logreader,
     report,
@@ -221,6 +222,14 @@ def build_parser() -> argparse.ArgumentParser:
         default=Path("suspga-layout.json"),
         metavar="FILE",
         help="where to write it (default: suspga-layout.json)",
+    )
+    lay.add_argument(
+        "--for",
+        dest="for_log",
+        type=Path,
+        metavar="LOG",
+        help="fit the layout to this log (GA or NSGA-II, quarter or half car); "
+        "default: a GA run of the quarter car",
     )
     lay.set_defaults(run=cmd_layout)
 
@@ -900,12 +909,15 @@ def cmd_inspect(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
     return 0
 
 
-LAYOUT = Path(__file__).resolve().parent / "layouts" / "suspga.json"
-
-
 def cmd_layout(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
     _check_output(args.out, "--out")
-    text = LAYOUT.read_text()
+    kind, algorithm = "quarter_car", "ga"
+    if args.for_log is not None:
+        record = logreader.read_log(args.for_log)
+        signals = next(iter(record.responses.values()), {})
+        kind = "half_car" if "heave" in signals else "quarter_car"
+        algorithm = "nsga2" if record.fronts else "ga"
+    text = json.dumps(foxglove_layout.build_layout(kind, algorithm), indent=1) + "\n"
     tmp = args.out.with_name(f".{args.out.name}.tmp")
     tmp.write_text(text)
     os.replace(tmp, args.out)

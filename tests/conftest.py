@@ -141,3 +141,34 @@ def optimize_and_report(folder: Path, data: dict) -> tuple[dict, Path, dict]:
     status, out, err = run_cli(["report", str(log), "--out", str(folder / "report"), "--json"])
     assert status == 0, err
     return payload, log, json.loads(out)
+
+
+def assert_layout_fits(log: Path, layout_file: Path, extra: list[str] = ()) -> dict:
+    """Every message path of a layout (``suspga layout [--for LOG]``) is in ``log``."""
+    import json
+
+    from suspga.logreader import read_log
+
+    assert run_cli(["layout", "--out", str(layout_file), *extra])[0] == 0
+    layout = json.loads(layout_file.read_text())
+    record = read_log(log)
+    fields = {
+        "/suspga/generation": set(record.generations[0]),
+        "/suspga/pareto/front": set(record.fronts[0]) if record.fronts else set(),
+        **{f"/suspga/response/{k}": set(v) for k, v in record.responses.items()},
+    }
+    paths = []
+    for panel_id, config in layout["configById"].items():
+        for item in config.get("paths", []):
+            paths.append(item["value"])
+        if "xAxisPath" in config:
+            paths.append(config["xAxisPath"]["value"])
+        for topic in config.get("topics", {}):
+            assert topic in record.counts, (panel_id, topic)
+    assert paths
+    for p in paths:
+        topic, _, field = p.partition(".")
+        assert topic in record.counts, p
+        assert field in fields[topic], p
+    assert layout["configById"]["3D!replay"]["followTf"] == "body"
+    return layout

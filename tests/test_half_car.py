@@ -17,7 +17,7 @@ from suspga import kinds, linear, metrics, scenario, vehicle
 from suspga.errors import InputError
 from suspga.evaluation import Evaluator
 from suspga.logreader import read_log
-from tests.conftest import ROOT, assert_png, optimize_and_report, sine_mapping
+from tests.conftest import ROOT, assert_layout_fits, assert_png, optimize_and_report, sine_mapping
 
 TOL = 0.005  # 0.5 %
 
@@ -258,6 +258,8 @@ def test_ga_optimises_a_half_car_and_reports_it(tmp_path):
     assert {Path(f).name for f in figures} == {"fig6_7_convergence.png", "half_car_responses.png"}
     for figure in figures:
         assert_png(Path(figure))
+    layout = assert_layout_fits(log, tmp_path / "layout.json", ["--for", str(log)])
+    assert {"Plot!body", "Plot!travel"} <= set(layout["configById"])
     # the 3D replay: the body pitches as the logged pitch, the rear wheel a + b behind
     with log.open("rb") as handle:
         reader = make_reader(handle, validate_crcs=True, decoder_factories=[DecoderFactory()])

@@ -29,7 +29,14 @@ from suspga.optim.pareto import (
     run_nsga2,
 )
 from suspga.optim.problem import CachedObjective, DesignSpace
-from tests.conftest import ROOT, assert_png, optimize_and_report, run_cli, wait_for_generations
+from tests.conftest import (
+    ROOT,
+    assert_layout_fits,
+    assert_png,
+    optimize_and_report,
+    run_cli,
+    wait_for_generations,
+)
 from tests.test_half_car import half_mapping
 
 PARETO = yaml.safe_load((ROOT / "scenarios" / "quarter_car_pareto.yaml").read_text())
@@ -199,6 +206,12 @@ def test_log_holds_the_fronts_and_report_draws_them(study, tmp_path):
     for figure in summary["figures"]:
         assert_png(Path(figure))
     assert summary["hypervolume"] == pytest.approx(payload["hypervolume"])
+
+
+def test_foxglove_layout_for_an_nsga2_log(study, tmp_path):
+    _, log, _ = study
+    layout = assert_layout_fits(log, tmp_path / "layout.json", ["--for", str(log)])
+    assert "Plot!hypervolume" in layout["configById"]
 
 
 def test_resume_of_an_nsga2_log_is_a_clear_error(study):

@@ -18,7 +18,14 @@ from mcap.reader import make_reader
 from mcap_protobuf.decoder import DecoderFactory
 
 from suspga.logreader import read_log
-from tests.conftest import DATA, ROOT, assert_png, run_cli, wait_for_generations
+from tests.conftest import (
+    DATA,
+    ROOT,
+    assert_layout_fits,
+    assert_png,
+    run_cli,
+    wait_for_generations,
+)
 
 KNOWN = DATA / "known_optimum.yaml"
 
@@ -122,29 +129,11 @@ def test_responses_cover_the_run(logged):
 
 def test_layout_paths_exist_in_a_real_log(logged, tmp_path):
     path, _ = logged
-    out_file = tmp_path / "layout.json"
-    assert run(["layout", "--out", str(out_file)])[0] == 0
-    layout = json.loads(out_file.read_text())
-    record = read_log(path)
-    fields = {
-        "/suspga/generation": set(record.generations[0]),
-        **{f"/suspga/response/{k}": set(v) for k, v in record.responses.items()},
-    }
-    paths = []
-    for panel_id, config in layout["configById"].items():
-        for item in config.get("paths", []):
-            paths.append(item["value"])
-        if "xAxisPath" in config:
-            paths.append(config["xAxisPath"]["value"])
-        for topic in config.get("topics", {}):
-            assert topic in record.counts, (panel_id, topic)
-    assert paths
-    for p in paths:
-        topic, _, field = p.partition(".")
-        assert topic in record.counts, p
-        assert field in fields[topic], p
-    assert "3D!replay" in layout["configById"]
-    assert layout["configById"]["3D!replay"]["followTf"] == "body"
+    layout = assert_layout_fits(path, tmp_path / "layout.json")
+    assert {"Plot!convergence", "Plot!spread", "Plot!displacement"} <= set(layout["configById"])
+    # --for picks the same layout for a quarter-car GA log
+    again = assert_layout_fits(path, tmp_path / "again.json", ["--for", str(path)])
+    assert again == layout
 
 
 def test_report_figures_and_summary_from_the_log_alone(logged, tmp_path):
