@@ -1,5 +1,6 @@
 <!-- Half car on a road plane, for viewing: `python -m mujoco.viewer --mjcf mjcf/half_car/scene.xml` -->
 <mujoco model="half_car scene">
+  <statistic center="0 0 0.5" extent="3"/>
   <include file="half_car.xml"/>
   <visual>
     <headlight diffuse="0.6 0.6 0.6" ambient="0.3 0.3 0.3"/>
