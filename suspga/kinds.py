@@ -59,6 +59,7 @@ class Kind:
             slices, static tyre loads (n, ntyre), failures) -> the kind's responses.
         ride_metrics: (responses, params, body_freq=...) -> metric name -> (n,).
         matrices: params -> the exact linear model's (A, B).
+        exact: (params, road_behind) -> the exact linear responses (for checks).
         default_metric: what an objective of ``kind: metric`` minimises by default.
     """
 
@@ -73,6 +74,7 @@ class Kind:
     extract: Extract
     ride_metrics: Callable[..., dict[str, np.ndarray]]
     matrices: Callable[[Mapping[str, float]], tuple[np.ndarray, np.ndarray]]
+    exact: Callable[[list[Mapping[str, float]], Callable[[float], object]], object]
     default_metric: str
 
     def check(self, model: mujoco.MjModel) -> None:
@@ -161,6 +163,7 @@ QUARTER_CAR = Kind(
     extract=_quarter_car,
     ride_metrics=metrics.ride_metrics,
     matrices=linear.quarter_car_matrices,
+    exact=lambda params, road_behind: linear.linear_responses(params, road_behind(0.0)),
     default_metric="wk_rms_body_accel",
 )
 
@@ -209,6 +212,7 @@ HALF_CAR = Kind(
     extract=_half_car,
     ride_metrics=metrics.half_car_metrics,
     matrices=linear.half_car_matrices,
+    exact=linear.linear_half_car_responses,
     default_metric="wk_rms_seat_accel",
 )
 
@@ -223,7 +227,12 @@ def kind_of(model: mujoco.MjModel) -> Kind:
 def linear_responses(
     kind: Kind, params: Sequence[Mapping[str, float]], road_behind: Callable[[float], object]
 ) -> object:
-    """Exact linear responses of designs of ``kind`` over a road (for checks)."""
-    if kind is HALF_CAR:
-        return linear.linear_half_car_responses(list(params), road_behind)
-    return linear.linear_responses(list(params), road_behind(0.0))
+    """Exact linear responses of designs of ``kind`` over a road (for checks).
+
+    Args:
+        kind: the vehicle kind.
+        params: per design, the full parameter set.
+        road_behind: distance behind the front wheel (m) -> road input
+            (``Scenario.road_input``).
+    """
+    return kind.exact(list(params), road_behind)

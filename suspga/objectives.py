@@ -18,6 +18,10 @@ import numpy as np
 
 PAPER_ALPHA = (3.0, 100.0, 100.0, 1000.0, 10000.0)
 PAPER_LIMITS = {"body_accel": 9.8, "body_freq": 1.0, "susp_travel": 0.13}
+# the metrics the paper objective is built on
+PAPER_METRICS = frozenset(
+    {"max_abs_body_accel", "mean_abs_body_disp", "body_freq_hz", "max_abs_susp_travel"}
+)
 
 
 @dataclass(frozen=True)

@@ -21,7 +21,7 @@ import yaml
 from suspga import iso8608, kinds, road_files, roads, vehicle
 from suspga.errors import InputError
 from suspga.metrics import BODY_FREQ_METHODS
-from suspga.objectives import OBJECTIVES, PAPER_ALPHA, PAPER_LIMITS, ObjectiveSpec
+from suspga.objectives import OBJECTIVES, PAPER_ALPHA, PAPER_LIMITS, PAPER_METRICS, ObjectiveSpec
 from suspga.optim.driver import STOP_DEFAULTS, StopRules
 from suspga.optim.ga import MODES, GAParams, params_for
 from suspga.optim.pareto import Constraint, ParetoSpec
@@ -589,10 +589,14 @@ def _design(data: Any, file: str, kind: kinds.Kind) -> tuple[Gene, ...]:
 
 def _objective(data: Any, file: str, kind: kinds.Kind) -> ObjectiveSpec:
     r = _Reader(data, file, "objective", {"kind", "alpha", "limits", "metric", "weights"})
-    paper = kind is kinds.QUARTER_CAR  # the report's objective is built on quarter-car metrics
+    paper = PAPER_METRICS <= set(kind.metrics)  # the report's objective needs its metrics
     objective_kind = r.choice("kind", list(OBJECTIVES), "paper" if paper else "metric")
     if objective_kind == "paper" and not paper:
-        raise r.error("kind", f"paper needs the quarter car's metrics; this is a {kind.name}")
+        raise r.error(
+            "kind",
+            f"paper needs the metrics {', '.join(sorted(PAPER_METRICS))}; a {kind.name} "
+            "has other metrics",
+        )
     alpha = PAPER_ALPHA
     if r.has("alpha"):
         raw = r.raw("alpha")
