@@ -16,30 +16,17 @@ import tempfile
 import time
 from pathlib import Path
 
+from _timing import add_timer  # benchmarks/ is the script folder, on sys.path when run
+
 from suspga import evaluation, runlog, scenario
 from suspga.study import run_study
 
-LOG_COST = [0.0]  # seconds spent in the log's own code in the logged runs
-
-
-def _timed(owner: type, name: str) -> None:
-    """Wraps a method so that its wall time adds to LOG_COST."""
-    method = getattr(owner, name)
-
-    def wrapper(*args, **kwargs):
-        t0 = time.perf_counter()
-        try:
-            return method(*args, **kwargs)
-        finally:
-            LOG_COST[0] += time.perf_counter() - t0
-
-    setattr(owner, name, wrapper)
-
+LOG_COST = {"log": 0.0}  # seconds spent in the log's own code in the logged runs
 
 for _name in ("__init__", "individuals", "state", "generation", "response", "replay", "close"):
-    _timed(runlog.RunLog, _name)
+    add_timer(runlog.RunLog, _name, LOG_COST, "log")
 # the only extra rollouts a log asks for: the harder and softer designs at the end
-_timed(evaluation.Evaluator, "responses")
+add_timer(evaluation.Evaluator, "responses", LOG_COST, "log")
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -66,8 +53,8 @@ def main() -> None:
                 cpu[label].append(time.process_time() - c0)
                 if path is not None:
                     size = path.stat().st_size
-                    inside.append(LOG_COST[0] / times[label][-1])
-                LOG_COST[0] = 0.0
+                    inside.append(LOG_COST["log"] / times[label][-1])
+                LOG_COST["log"] = 0.0
         sims = study.result.simulations
     best = {k: min(v) for k, v in times.items()}
     print(f"{scen.name}: {sims} simulations per run, {args.rounds} interleaved rounds")

@@ -19,6 +19,7 @@ import argparse
 import time
 
 import numpy as np
+from _timing import add_timer  # benchmarks/ is the script folder, on sys.path when run
 
 from suspga import evaluation, kinds, rollout, scenario
 from suspga.study import run_study
@@ -26,21 +27,8 @@ from suspga.study import run_study
 SPENT = {"rollout": 0.0, "evaluate": 0.0}
 
 
-def _timed(owner: type, name: str, key: str) -> None:
-    method = getattr(owner, name)
-
-    def wrapper(*args, **kwargs):
-        t0 = time.perf_counter()
-        try:
-            return method(*args, **kwargs)
-        finally:
-            SPENT[key] += time.perf_counter() - t0
-
-    setattr(owner, name, wrapper)
-
-
-_timed(rollout.BatchSimulator, "rollout", "rollout")
-_timed(evaluation.Evaluator, "evaluate", "evaluate")
+add_timer(rollout.BatchSimulator, "rollout", SPENT, "rollout")
+add_timer(evaluation.Evaluator, "evaluate", SPENT, "evaluate")
 
 
 def main() -> None:

@@ -238,7 +238,8 @@ def write_parameters(model: mujoco.MjModel, values: Mapping[str, float]) -> None
         model: the compiled model.
         values: parameter name -> value in SI units (see :data:`PARAMETERS`).
     """
-    registry = parameters_of(model)
+    kind = kind_of(model)
+    registry = KIND_PARAMETERS[kind]
     structure_changed = False
     for name, value in values.items():
         parameter = registry[name]
@@ -247,11 +248,11 @@ def write_parameters(model: mujoco.MjModel, values: Mapping[str, float]) -> None
         parameter.write(model, float(value))
     if structure_changed:  # derived inertias depend on body masses and positions
         mujoco.mj_setConst(model, mujoco.MjData(model))
-    if kind_of(model) == "half_car":
-        level_ride_height(model)
+    if kind in KIND_REST:
+        KIND_REST[kind](model)
 
 
-def level_ride_height(model: mujoco.MjModel) -> None:
+def _level_ride_height(model: mujoco.MjModel) -> None:
     """Preloads a half car's suspension springs so that it rests at its design ride
     height: suspension joints at zero, wheels level with the CG, body level.
 
@@ -271,6 +272,10 @@ def level_ride_height(model: mujoco.MjModel) -> None:
         if stiffness > 0:
             # joint force on the wheel: -k (q - ref); at q = 0 it must push down the load
             model.qpos_spring[int(j.qposadr[0])] = -ms * g * share / stiffness
+
+
+# after its parameters are written, how a kind sets its rest (preloads, ride height)
+KIND_REST = {"half_car": _level_ride_height}
 
 
 def read_parameters(model: mujoco.MjModel) -> dict[str, float]:

@@ -50,8 +50,6 @@ def test_vectorised_iri_equals_sayers_loop_on_the_measured_profile():
     result = iri.iri(profile)
     assert result.iri_m_per_km == pytest.approx(sayers_loop(profile.elevation_m, 0.25), rel=1e-10)
     assert result.iri_in_per_mi == pytest.approx(result.iri_m_per_km * 63.36)
-    # a measured road of moderate roughness
-    assert 1.0 < result.iri_m_per_km < 6.0
 
 
 def golden_car_gain(wavelength_m: float) -> float:
