@@ -181,12 +181,26 @@ def timestep_sweep() -> None:
     sorel = ROOT / "tests" / "data" / "sorel_profile_1.txt"
     print("\nlargest relative error against the exact linear solution, 9 designs over the bounds")
     print(
-        f"{'road':<12} {'dt (ms)':>8} {'worst metric':<28} {'error %':>8} "
+        f"{'road':<12} {'integrator':<12} {'dt (ms)':>8} {'worst metric':<28} {'error %':>8} "
         f"{'worst w/o jerk':<28} {'error %':>8}"
     )
-    for road_name in ("sine", "rough"):
+    # (road, tyre contact length m, integrator): the point follower of the report, then a
+    # 0.25 m enveloping tyre, whose jerk has a converged peak (docs/design.md)
+    cases = [
+        ("sine", 0.0, "implicitfast"),
+        ("rough", 0.0, "implicitfast"),
+        ("rough", 0.25, "implicitfast"),
+        ("rough", 0.25, "rk4"),
+    ]
+    for road_name, envelope, integrator in cases:
+        label = road_name if not envelope else f"{road_name}+tyre"
         for dt in (0.004, 0.002, 0.001, 0.0005):
             scen = make_scenario(10.0, dt)
+            scen = dataclasses.replace(
+                scen,
+                road_envelope_m=envelope,
+                simulation=dataclasses.replace(scen.simulation, integrator=integrator),
+            )
             if road_name == "rough":
                 scen = dataclasses.replace(
                     scen,
@@ -197,7 +211,7 @@ def timestep_sweep() -> None:
             try:
                 scenario._check_run(scen, *(scenario._Reader({}, "b", "", set()),) * 2)
             except scenario.InputError:
-                print(f"{road_name:<12} {dt * 1e3:8.2f}  unstable")
+                print(f"{label:<12} {integrator:<12} {dt * 1e3:8.2f}  unstable")
                 continue
             with Evaluator(scen) as ev:
                 sim = ev.evaluate(spread)
@@ -209,7 +223,7 @@ def timestep_sweep() -> None:
             rest = {k: v for k, v in err.items() if k != "max_abs_body_jerk"}
             worst2 = max(rest, key=rest.get)
             print(
-                f"{road_name:<12} {dt * 1e3:8.2f} {worst:<28} {err[worst]:8.3f} "
+                f"{label:<12} {integrator:<12} {dt * 1e3:8.2f} {worst:<28} {err[worst]:8.3f} "
                 f"{worst2:<28} {rest[worst2]:8.3f}"
             )
 

@@ -30,7 +30,7 @@ road:
   band: [0.011, 2.83]         # cycle/m, ISO 8608's fitted range
 speed: 22.2222                # m/s = 80 km/h, the IRI reference speed (the report gives none)
 simulation:
-  timestep: 0.0005            # s; 1 ms is 0.52 % off the exact solution here, 0.5 ms 0.26 %
+  timestep: 0.0015            # s; worst metric 0.40 % off the exact solution here (2 ms: 0.51 %)
   integrator: implicitfast
 design:
   ks: [40000, 170000]         # N/m

@@ -55,8 +55,9 @@ class Kind:
         elements: MJCF object type -> names that must exist.
         sensors: sensor names the responses are read from.
         metrics: metric JSON name -> unit, in report order.
-        extract: (model, time (nstep,), sensordata (n, nstep, nsensordata), sensor
-            slices, static tyre loads (n, ntyre), failures) -> the kind's responses.
+        extract: (model, time (nstep,), sensordata (n, nstep + 1, nsensordata): before
+            each step and after the last, sensor slices, static tyre loads (n, ntyre),
+            failures) -> the kind's responses.
         ride_metrics: (responses, params, body_freq=...) -> metric name -> (n,).
         matrices: params -> the exact linear model's (A, B).
         exact: (params, road_behind) -> the exact linear responses (for checks).
@@ -87,7 +88,20 @@ class Kind:
 
 
 def _component(sensordata: np.ndarray, sl: slice, axis: int) -> np.ndarray:
-    return sensordata[:, :, sl][:, :, axis]
+    """One sensor component at the nstep sample times: (n, nstep)."""
+    return sensordata[:, :-1, sl][:, :, axis]
+
+
+def _rate(sensordata: np.ndarray, sl: slice, axis: int, dt: float) -> np.ndarray:
+    """The time derivative of a velocity sensor over each step, (n, nstep): the
+    acceleration the integrator applied in step k, (v_{k+1} - v_k)/dt.
+
+    A symplectic integrator's velocities sit half a step off its positions, so this
+    difference is centred on t_k; MuJoCo's acceleration sensors read the forward
+    dynamics at (q_k, v_k) instead and are twice as far from the exact solution
+    (docs/design.md)."""
+    v = sensordata[:, :, sl][:, :, axis]
+    return np.diff(v, axis=1) / dt
 
 
 def _quarter_car(
@@ -98,19 +112,22 @@ def _quarter_car(
     static_force: np.ndarray,
     failure: tuple,
 ) -> Responses:
+    dt = model.opt.timestep
     body_z = _component(sensordata, s["body_pos"], 2)
     wheel = _component(sensordata, s["wheel_pos"], 0)
     travel = _component(sensordata, s["susp_travel"], 0)
-    accel = _component(sensordata, s["body_accel"], 2) + model.opt.gravity[2]
-    tire = _component(sensordata, s["tire_force"], 0)
     static = static_force[:, 0]
+    # Newton for the whole car: the one tyre carries its weight, static/g is its mass,
+    # and the tyre's dynamic force accelerates the car's centre of mass
+    mass = static / abs(model.opt.gravity[2])
+    com_accel = _rate(sensordata, s["car_vel"], 2, dt)
     return Responses(
         time_s=time_s,
         body_disp_m=body_z - body_z[:, :1],
         wheel_disp_m=wheel - wheel[:, :1],
-        body_accel_mps2=accel,
+        body_accel_mps2=_rate(sensordata, s["body_vel"], 2, dt),
         susp_travel_m=travel - travel[:, :1],
-        tire_force_n=tire - static[:, None],
+        tire_force_n=mass[:, None] * com_accel,
         static_tire_force_n=static,
         failure=failure,
     )
@@ -127,14 +144,14 @@ def _half_car(
     def rel(x: np.ndarray) -> np.ndarray:
         return x - x[:, :1]
 
-    g = model.opt.gravity[2]
+    dt = model.opt.timestep
     return HalfCarResponses(
         time_s=time_s,
         heave_m=rel(_component(sensordata, s["cg_pos"], 2)),
         pitch_rad=rel(_component(sensordata, s["pitch_angle"], 0)),
-        heave_accel_mps2=_component(sensordata, s["cg_accel"], 2) + g,
-        pitch_accel_radps2=_component(sensordata, s["pitch_accel"], 1),
-        seat_accel_mps2=_component(sensordata, s["seat_accel"], 2) + g,
+        heave_accel_mps2=_rate(sensordata, s["cg_vel"], 2, dt),
+        pitch_accel_radps2=_rate(sensordata, s["pitch_rate"], 1, dt),
+        seat_accel_mps2=_rate(sensordata, s["seat_vel"], 2, dt),
         front_wheel_disp_m=rel(_component(sensordata, s["front_wheel_pos"], 2)),
         rear_wheel_disp_m=rel(_component(sensordata, s["rear_wheel_pos"], 2)),
         # the joint coordinate is the wheel relative to the body: travel is minus it
@@ -197,10 +214,10 @@ HALF_CAR = Kind(
     },
     sensors=(
         "cg_pos",
-        "cg_accel",
+        "cg_vel",
         "pitch_angle",
-        "pitch_accel",
-        "seat_accel",
+        "pitch_rate",
+        "seat_vel",
         "front_travel",
         "rear_travel",
         "front_wheel_pos",

@@ -67,7 +67,9 @@ class BatchSimulator:
         self._delayed: dict[float, RoadInput] = {0.0: road}
         self.nthread = nthread or default_threads()
         self.nstate = mujoco.mj_stateSize(model, FULLPHYSICS)
-        per_design = road.nstep * (self.nstate + model.nsensordata + model.nu) * 8
+        # one step beyond the road: its sensors close the last step's velocity change
+        self.nrecord = road.nstep + 1
+        per_design = self.nrecord * (self.nstate + model.nsensordata + model.nu) * 8
         self.chunk = max(1, min(4096, max_batch_bytes // per_design))
         self._slices = {name: _sensor_slice(model, name) for name in self.kind.sensors}
         self._models: list[mujoco.MjModel] = []
@@ -118,9 +120,11 @@ class BatchSimulator:
         """The raw threaded rollout of up to :attr:`chunk` designs.
 
         Returns:
-            state (n, nstep, nstate) after each step, sensordata (n, nstep, nsensordata)
-            before each step, and the static tyre loads (n,) in N. The first two are
-            views of buffers that the next call overwrites.
+            state (n, nstep + 1, nstate) after each step, sensordata (n, nstep + 1,
+            nsensordata) before each step, and the static tyre loads (n, ntyre) in N.
+            The first two are views of buffers that the next call overwrites. The
+            extra step repeats the last control; only its sensors (at the state after
+            the road's last step) are used.
         """
         n = len(designs)
         if n > self.chunk:
@@ -147,15 +151,15 @@ class BatchSimulator:
         if self._buffers is None or self._buffers[0].shape[0] < n:
             # reused between calls: no page faults for fresh output arrays each generation
             self._buffers = (
-                np.empty((n, self.road.nstep, self.nstate)),
-                np.empty((n, self.road.nstep, self.model.nsensordata)),
+                np.empty((n, self.nrecord, self.nstate)),
+                np.empty((n, self.nrecord, self.model.nsensordata)),
             )
         state, sensordata = self._pool.rollout(
             models,
             self._datas,
             x0,
-            ctrl,
-            nstep=self.road.nstep,
+            np.concatenate([ctrl, ctrl[:, -1:]], axis=1),
+            nstep=self.nrecord,
             state=self._buffers[0][:n],
             sensordata=self._buffers[1][:n],
         )
@@ -193,8 +197,7 @@ class BatchSimulator:
         self, state: np.ndarray, sensordata: np.ndarray, static_force: np.ndarray
     ) -> Responses:
         dt = self.model.opt.timestep
-        nstep = self.road.nstep
-        expected_time = (np.arange(nstep) + 1) * dt
+        expected_time = (np.arange(self.nrecord) + 1) * dt
         failure: list[str | None] = []
         for i in range(state.shape[0]):
             if i in self._no_equilibrium:

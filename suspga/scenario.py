@@ -113,6 +113,8 @@ class Scenario:
         ga: the GA settings.
         algorithm: ``ga`` (one objective) or ``nsga2`` (a Pareto front).
         pareto: for ``nsga2``, the objectives, constraints and NSGA-II settings.
+        road_envelope_m: the tyres' contact length, m, over which they envelop the
+            road (``road.envelope``; 0: point followers, as in the report).
         kind: the vehicle kind its MJCF declares.
         raw: the YAML mapping as read.
     """
@@ -130,6 +132,7 @@ class Scenario:
     ga: GASpec = field(default_factory=GASpec)
     algorithm: str = "ga"
     pareto: ParetoSpec | None = None
+    road_envelope_m: float = 0.0
     kind: kinds.Kind = field(default=kinds.QUARTER_CAR, repr=False, compare=False)
     raw: Mapping[str, Any] = field(default_factory=dict, repr=False, compare=False)
 
@@ -162,6 +165,7 @@ class Scenario:
             timestep_s=self.simulation.timestep_s,
             nstep=self.nstep,
             delay_m=delay_m,
+            envelope_m=self.road_envelope_m,
         )
 
     def build_model(self) -> mujoco.MjModel:
@@ -405,6 +409,12 @@ def from_mapping(data: Any, *, file: str = "<memory>", base_dir: Path = Path()) 
     road = _road(top.raw("road"), file, base_dir) if top.has("road") else None
     if road is None:
         raise top.error("road", "missing")
+    road_keys = _Reader(top.raw("road"), file, "road", SINE_KEYS | FILE_KEYS | ISO_KEYS)
+    envelope = road_keys.number("envelope", 0.0, minimum=0.0)
+    if envelope > MAX_ENVELOPE_M:
+        raise road_keys.error(
+            "envelope", f"{envelope:g} m is no tyre contact length (at most {MAX_ENVELOPE_M:g} m)"
+        )
 
     design = _design(top.raw("design"), file, kind) if top.has("design") else None
     if not design:
@@ -433,6 +443,7 @@ def from_mapping(data: Any, *, file: str = "<memory>", base_dir: Path = Path()) 
         road=road,
         speed_mps=speed,
         simulation=simulation,
+        road_envelope_m=envelope,
         design=design,
         objective=objective,
         body_freq=body_freq,
@@ -446,9 +457,19 @@ def from_mapping(data: Any, *, file: str = "<memory>", base_dir: Path = Path()) 
     return scenario
 
 
-SINE_KEYS = {"kind", "wavelength", "amplitude", "length", "start"}
-FILE_KEYS = {"kind", "path", "format", "channel", "units", "distance_units", "elevation_units"}
-ISO_KEYS = {"kind", "class", "gd_n0", "length", "spacing", "seed", "band", "waviness"}
+SINE_KEYS = {"kind", "wavelength", "amplitude", "length", "start", "envelope"}
+FILE_KEYS = {
+    "kind",
+    "path",
+    "format",
+    "channel",
+    "units",
+    "distance_units",
+    "elevation_units",
+    "envelope",
+}
+ISO_KEYS = {"kind", "class", "gd_n0", "length", "spacing", "seed", "band", "waviness", "envelope"}
+MAX_ENVELOPE_M = 1.0  # a tyre's contact length is 0.1-0.3 m
 MAX_ROAD_SAMPLES = 20_000_000
 
 

@@ -25,7 +25,7 @@ WHEEL_JOINT = "wheel_hop"
 TIRE_ACTUATOR = "tire"
 SPRUNG_BODY = "sprung"
 UNSPRUNG_BODY = "unsprung"
-SENSORS = ("body_pos", "body_accel", "wheel_pos", "susp_travel", "tire_force")
+SENSORS = ("body_pos", "body_vel", "wheel_pos", "susp_travel", "car_vel")
 
 
 @dataclass(frozen=True)

@@ -51,6 +51,14 @@ SCENARIO_CASES = {
         lambda p: sine_mapping(road={"kind": "sine", "amplitude": 0.05, "length": 100}),
         ["road.wavelength", "missing"],
     ),
+    "negative tyre envelope": (
+        lambda p: sine_mapping(road__envelope=-0.1),
+        ["road.envelope", "at least 0"],
+    ),
+    "tyre envelope beyond a tyre": (
+        lambda p: sine_mapping(road__envelope=25.0),
+        ["road.envelope", "contact length"],
+    ),
     "missing design": (
         lambda p: {k: v for k, v in sine_mapping().items() if k != "design"},
         ["design", "missing"],

@@ -27,7 +27,8 @@ HALF = {
     "road": {
         "kind": "sine",
         "wavelength": 20.0,
-        "amplitude": 0.02,
+        "amplitude": 0.01,  # m; at 0.02 m the rigid-body pitch geometry is 0.46 % off the
+        # small-angle reference in peak pitch acceleration at any dt (0.16 % at 0.002 m)
         "length": 160.0,
         "start": "one_minus_cos",
     },

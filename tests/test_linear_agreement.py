@@ -7,6 +7,7 @@ MuJoCo path but the road input and the metric definitions.
 from __future__ import annotations
 
 import dataclasses
+import itertools
 
 import mujoco
 import numpy as np
@@ -16,7 +17,7 @@ from suspga import linear, metrics, scenario, vehicle
 from suspga.evaluation import Evaluator
 from suspga.metrics import ride_metrics
 from suspga.objectives import objective
-from tests.conftest import SPREAD, sine_mapping
+from tests.conftest import SOREL, SPREAD, sine_mapping
 
 TOL = 0.005  # 0.5 %
 
@@ -59,6 +60,59 @@ def test_jerk_agrees_on_a_smooth_start():
     worst = _compare(scen, list(metrics.METRICS))
     assert worst["max_abs_body_jerk"] < TOL
     assert max(worst.values()) < TOL
+
+
+def _enveloped(road: dict, **simulation: object) -> scenario.Scenario:
+    data = sine_mapping(simulation=simulation)
+    data["road"] = {**road, "envelope": 0.25}
+    return scenario.from_mapping(data)
+
+
+@pytest.mark.parametrize(
+    "road",
+    [
+        {"kind": "sine", "wavelength": 24.4, "amplitude": 0.051, "length": 244.0, "start": "sin"},
+        {"kind": "file", "path": str(SOREL)},
+    ],
+    ids=["sine-sin-start", "sorel"],
+)
+def test_every_metric_with_jerk_matches_exact_on_an_enveloping_tyre(road):
+    """With a 0.25 m contact length the input has continuous velocity and acceleration,
+    so jerk has a converged peak; RK4 at 0.5 ms resolves the wheel's fast mode
+    (implicitfast at 0.5 ms leaves jerk 2.8 % off: docs/design.md)."""
+    scen = _enveloped(road, timestep=0.0005, integrator="rk4")
+    worst = _compare(scen, list(metrics.METRICS))
+    bad = {k: v for k, v in worst.items() if v > TOL}
+    assert not bad, f"relative errors above 0.5 %: {bad}"
+
+
+def _exact_jerk(scen: scenario.Scenario) -> np.ndarray:
+    params = [scen.parameters(d) for d in SPREAD]
+    return ride_metrics(linear.linear_responses(params, scen.road_input()), params)[
+        "max_abs_body_jerk"
+    ]
+
+
+def test_point_follower_jerk_has_no_converged_peak_and_the_envelope_gives_one():
+    """On a piecewise-linear profile the exact solution's own peak jerk depends on the
+    sampling step (the road velocity jumps at every profile sample); under an enveloping
+    tyre it converges, the change halving with the step."""
+    rough = {"kind": "file", "path": str(SOREL)}
+    steps = (0.001, 0.0005, 0.00025)
+    point = [
+        _exact_jerk(
+            scenario.from_mapping(
+                sine_mapping(road=rough, simulation={"timestep": dt, "duration": 10.0})
+            )
+        )
+        for dt in steps
+    ]
+    tyre = [_exact_jerk(_enveloped(rough, timestep=dt, duration=10.0)) for dt in steps]
+    change = [np.max(np.abs(b / a - 1)) for a, b in itertools.pairwise(point)]
+    assert min(change) > 0.10
+    change = [np.max(np.abs(b / a - 1)) for a, b in itertools.pairwise(tyre)]
+    assert change[0] < 0.015
+    assert change[1] < 0.6 * change[0]
 
 
 def test_body_natural_frequency_of_the_mujoco_model():

@@ -38,6 +38,60 @@ def test_profile_replay_interpolates_and_differentiates_consistently():
     np.testing.assert_allclose(ri.velocity_mps, 2.0 * slopes[segment], atol=1e-12)
 
 
+def _triangle_average_by_quadrature(profile, base_m, x):
+    """The definition, integrated numerically: int w(s) z(x+s) ds, w = (h-|s|)/h^2,
+    with the profile flat at its end elevations beyond either end."""
+    h = base_m / 2
+    s = np.linspace(-h, h, 20001)
+    w = (h - np.abs(s)) / h**2
+    d = profile.distance_m - profile.distance_m[0]
+    z = np.interp(x[:, None] + s[None, :], d, profile.elevation_m)
+    return np.trapezoid(w * z, s, axis=1)
+
+
+def test_envelope_is_the_triangle_weighted_average_of_the_profile():
+    rng = np.random.default_rng(3)
+    d = np.cumsum(rng.uniform(0.05, 0.4, 400))  # irregular spacing, ~90 m
+    profile = roads.Profile(distance_m=d, elevation_m=200.0 + rng.normal(0, 0.01, d.size))
+    x = np.sort(rng.uniform(-1.0, d[-1] - d[0] + 1.0, 300))
+    for base in (0.1, 0.25, 0.6):
+        zbar, slope = roads.envelope(profile, base, x)
+        np.testing.assert_allclose(
+            zbar, _triangle_average_by_quadrature(profile, base, x), rtol=0, atol=2e-9
+        )
+        step = 1e-5
+        numeric = (
+            roads.envelope(profile, base, x + step)[0] - roads.envelope(profile, base, x - step)[0]
+        ) / (2 * step)
+        np.testing.assert_allclose(slope, numeric, rtol=0, atol=1e-5)
+    # a straight grade is its own average; beyond the ends the road is flat
+    line = roads.Profile(distance_m=d, elevation_m=0.03 * d)
+    inside = x[(x > 0.5) & (x < d[-1] - d[0] - 0.5)]
+    zbar, slope = roads.envelope(line, 0.25, inside)
+    np.testing.assert_allclose(zbar, 0.03 * (inside + d[0]), atol=1e-10)
+    np.testing.assert_allclose(slope, 0.03, atol=1e-10)
+    far = np.array([-5.0, d[-1] - d[0] + 5.0])
+    np.testing.assert_allclose(roads.envelope(line, 0.25, far)[0], line.elevation_m[[0, -1]])
+
+
+def test_enveloped_input_starts_at_rest_and_has_continuous_velocity():
+    road = roads.ProfileRoad(road_files.read_road_file(SOREL))
+    point = roads.road_input(road, speed_mps=24.4, timestep_s=1e-4, nstep=50001)
+    tyre = roads.road_input(road, speed_mps=24.4, timestep_s=1e-4, nstep=50001, envelope_m=0.25)
+    assert tyre.elevation_m[0] == pytest.approx(0.0, abs=1e-15)
+    assert tyre.velocity_mps[0] == pytest.approx(0.0, abs=1e-15)
+    # the point follower's road velocity jumps at samples; the tyre's changes by O(dt)
+    jump_point = np.max(np.abs(np.diff(point.velocity_mps)))
+    jump_tyre = np.max(np.abs(np.diff(tyre.velocity_mps)))
+    assert jump_point > 0.1  # m/s in one 0.1 ms step
+    assert jump_tyre < jump_point / 20
+    # halving the step halves the largest velocity change: no steps remain
+    fine = roads.road_input(road, speed_mps=24.4, timestep_s=5e-5, nstep=100001, envelope_m=0.25)
+    assert np.max(np.abs(np.diff(fine.velocity_mps))) == pytest.approx(jump_tyre / 2, rel=0.05)
+    # the same road, smoothed: the r.m.s. elevation is within a few percent
+    assert np.std(tyre.elevation_m) == pytest.approx(np.std(point.elevation_m), rel=0.05)
+
+
 def test_steps_for_a_road_length():
     assert roads.steps_for(244.0, speed_mps=24.4, timestep_s=0.001) == 10001
 

@@ -40,7 +40,9 @@ def test_batch_equals_plain_mj_step_loop_exactly(threads):
         _, sensordata, _ = sim.rollout(params)
     for i, p in enumerate(params):
         ctrl = vehicle.tire_control(p["kt"], p["ct"], road.elevation_m, road.velocity_mps)[0]
-        np.testing.assert_array_equal(sensordata[i], plain_loop(base, p, ctrl, road.nstep))
+        # one step beyond the road, holding the last control, closes the last velocity change
+        ctrl = np.concatenate([ctrl, ctrl[-1:]])
+        np.testing.assert_array_equal(sensordata[i], plain_loop(base, p, ctrl, road.nstep + 1))
 
 
 def test_results_do_not_depend_on_thread_count_or_chunking():
@@ -49,7 +51,10 @@ def test_results_do_not_depend_on_thread_count_or_chunking():
     with Evaluator(scen, threads=1) as one:
         a = one.evaluate(designs)
     # a budget of about two designs per chunk forces six chunks
-    per_design = scen.nstep * (5 + 9 + 1) * 8
+    model = scen.build_model()
+    nstate = mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_FULLPHYSICS)
+    # state, sensors and controls of every step, and one step beyond the road
+    per_design = (scen.nstep + 1) * (nstate + model.nsensordata + model.nu) * 8
     with Evaluator(scen, threads=2, max_batch_bytes=2 * per_design) as two:
         assert two.simulator.chunk == 2
         b = two.evaluate(designs)

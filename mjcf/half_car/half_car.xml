@@ -97,10 +97,10 @@
 
   <sensor>
     <framepos name="cg_pos" objtype="site" objname="cg"/>
-    <framelinacc name="cg_accel" objtype="site" objname="cg"/>
+    <framelinvel name="cg_vel" objtype="site" objname="cg"/>
     <jointpos name="pitch_angle" joint="pitch"/>
-    <frameangacc name="pitch_accel" objtype="site" objname="cg"/>
-    <framelinacc name="seat_accel" objtype="site" objname="seat"/>
+    <frameangvel name="pitch_rate" objtype="site" objname="cg"/>
+    <framelinvel name="seat_vel" objtype="site" objname="seat"/>
     <jointpos name="front_travel" joint="front_suspension"/>
     <jointpos name="rear_travel" joint="rear_suspension"/>
     <framepos name="front_wheel_pos" objtype="site" objname="front_contact"/>

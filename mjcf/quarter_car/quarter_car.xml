@@ -65,10 +65,10 @@
 
   <sensor>
     <framepos name="body_pos" objtype="site" objname="body_imu"/>
-    <accelerometer name="body_accel" site="body_imu"/>
+    <framelinvel name="body_vel" objtype="site" objname="body_imu"/>
     <jointpos name="wheel_pos" joint="wheel_hop"/>
     <jointpos name="susp_travel" joint="suspension"/>
-    <actuatorfrc name="tire_force" actuator="tire"/>
+    <subtreelinvel name="car_vel" body="unsprung"/>
   </sensor>
 
   <keyframe>
