@@ -6,7 +6,6 @@ MuJoCo path but the road input and the metric definitions.
 
 from __future__ import annotations
 
-import dataclasses
 import itertools
 
 import mujoco
@@ -45,12 +44,10 @@ def test_sine_road_metrics_match_exact_solution(sine_scenario):
 
 
 def test_rough_road_metrics_match_exact_solution(rough_scenario):
-    # the measured profile has content up to 2 cycles/m (49 Hz at 24.4 m/s): at 1 ms the
-    # Wk r.m.s. and VDV are 0.57-0.59 % off, at 0.5 ms 0.29 % (docs/design.md)
-    scen = dataclasses.replace(
-        rough_scenario, simulation=scenario.SimulationSpec(timestep_s=0.0005)
-    )
-    worst = _compare(scen, SMOOTH_METRICS)
+    # the measured profile has content up to 2 cycles/m (49 Hz at 24.4 m/s); at 1 ms the
+    # worst metric is 0.27 % off, at 2 ms 0.58 % (benchmarks/bench_rollout.py)
+    assert rough_scenario.simulation.timestep_s == 0.001
+    worst = _compare(rough_scenario, SMOOTH_METRICS)
     bad = {k: v for k, v in worst.items() if v > TOL}
     assert not bad, f"relative errors above 0.5 %: {bad}"
 
