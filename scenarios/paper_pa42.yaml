@@ -4,7 +4,7 @@
 # 0.152 m spacing, 500 m, IRI 170 in/mi = 2.68 m/km). That file is not public here, so
 # this scenario synthesises an ISO 8608 road with the same spacing and length whose IRI
 # is 2.68 m/km (printed by `suspga road scenarios/paper_pa42.yaml`). It is a statistical
-# stand-in, not the measured profile: see docs/reproduction.md.
+# stand-in, not the measured profile: see docs/REPRODUCTION.md.
 #
 # To use the real profile instead (e.g. an LTPP section 42xxxx from InfoPave, or the
 # UMTRI ERD file), replace the road section with:

@@ -436,7 +436,9 @@ def _scenario_header(out: IO[str], scen: scenario.Scenario) -> None:
     out.write(
         f"road      {(scen.nstep - 1) * scen.simulation.timestep_s:.3f} s at "
         f"{scen.speed_mps:g} m/s, dt {scen.simulation.timestep_s:g} s, "
-        f"{scen.simulation.integrator}\n"
+        f"{scen.simulation.integrator}"
+        + (f", tyre envelope {scen.road_envelope_m:g} m" if scen.road_envelope_m else "")
+        + "\n"
     )
 
 

@@ -99,7 +99,8 @@ def _rate(sensordata: np.ndarray, sl: slice, axis: int, dt: float) -> np.ndarray
     A symplectic integrator's velocities sit half a step off its positions, so this
     difference is centred on t_k; MuJoCo's acceleration sensors read the forward
     dynamics at (q_k, v_k) instead and are twice as far from the exact solution
-    (docs/design.md)."""
+    (docs/design.md). Under RK4 the velocities are on the grid and the difference is
+    the step's mean acceleration, half a step later: a shift no metric depends on."""
     v = sensordata[:, :, sl][:, :, axis]
     return np.diff(v, axis=1) / dt
 

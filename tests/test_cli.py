@@ -27,7 +27,7 @@ def test_simulate_json_prints_the_table4_quantities():
     assert payload["design"] == {"ks": 71744.0, "cs": 48774.0}
     assert set(payload["metrics"]) == {*metrics.METRICS, "objective"}
     # against the exact linear solution of the same scenario (REFERENCE: about 4.3 m/s^2,
-    # 0.048 m from rest; the report's 3.65 / 0.049 is discussed in docs/reproduction.md)
+    # 0.048 m from rest; the report's 3.65 / 0.049 is discussed in docs/REPRODUCTION.md)
     scen = scenario.load(PAPER_SINE)
     params = [scen.parameters({"ks": 71744.0, "cs": 48774.0})]
     exact = metrics.ride_metrics(linear.linear_responses(params, scen.road_input()), params)
