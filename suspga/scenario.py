@@ -230,6 +230,14 @@ class _Reader:
             raise self.error(key, f"must be one of {', '.join(options)}, got {value!r}")
         return value
 
+    def flag(self, key: str, default: bool) -> bool:
+        if key not in self.data:
+            return default
+        value = self.data[key]
+        if not isinstance(value, bool):
+            raise self.error(key, f"must be true or false, got {value!r}")
+        return value
+
     def string(self, key: str, default: str | None = None) -> str:
         if key not in self.data:
             if default is None:
@@ -642,8 +650,8 @@ def _objective(data: Any, file: str, kind: kinds.Kind) -> ObjectiveSpec:
 
 GA_KEYS = {
     "mode", "population", "generations", "seed", "q", "crossover_rate", "heuristic_share",
-    "mutation_rate", "boundary_share", "uniform_share", "b", "elite", "converge_rtol",
-    "stall_generations", "stall_rtol",
+    "mutation_rate", "boundary_share", "uniform_share", "b", "elite", "quadratic",
+    "converge_rtol", "stall_generations", "stall_rtol",
 }  # fmt: skip
 
 
@@ -679,6 +687,7 @@ def _ga(data: Any, file: str) -> GASpec:
         generations=_whole(r, "generations", base.generations, minimum=1, maximum=MAX_GENERATIONS),
         b=r.number("b", base.b, positive=True),
         elite=_whole(r, "elite", base.elite, minimum=0, maximum=population - 1),
+        quadratic=r.flag("quadratic", base.quadratic),
         **rates,
     )
     defaults = STOP_DEFAULTS[base.mode]

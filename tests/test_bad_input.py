@@ -59,6 +59,10 @@ SCENARIO_CASES = {
         lambda p: sine_mapping(road__envelope=25.0),
         ["road.envelope", "contact length"],
     ),
+    "quadratic is not a flag": (
+        lambda p: sine_mapping(ga={"quadratic": "yes"}),
+        ["ga.quadratic", "true or false"],
+    ),
     "missing design": (
         lambda p: {k: v for k, v in sine_mapping().items() if k != "design"},
         ["design", "missing"],

@@ -24,7 +24,7 @@ from suspga.optim.termination import (
     Stalled,
     first_reason,
 )
-from tests.conftest import DATA
+from tests.conftest import DATA, sine_mapping
 
 KNOWN = DATA / "known_optimum.yaml"
 
@@ -136,15 +136,16 @@ def test_cached_objective_counts_and_marks_cached_records():
 
 def test_ga_ask_tell_protocol():
     ga = GeneticAlgorithm(SPACE.low, SPACE.high, params_for("suspga"), np.random.default_rng(0))
+    n = params_for("suspga").population
     x = ga.ask()
-    assert x.shape == (12, 2)
+    assert x.shape == (n, 2)
     assert np.all((x >= SPACE.low) & (x <= SPACE.high))
     with pytest.raises(ValueError):
         ga.tell(np.zeros(3))
-    ga.tell(np.arange(12.0))
+    ga.tell(np.arange(float(n)))
     assert ga.best[1] == 0.0 and ga.generation == 0
     ga.ask()
-    ga.tell(np.full(12, 5.0))
+    ga.tell(np.full(n, 5.0))
     assert ga.generation == 1
     assert ga.best[1] == 0.0  # the elite survived
 
@@ -190,7 +191,8 @@ def test_optimize_cli_json_reports_the_run():
     assert payload["generations"] <= 6
     assert payload["objective"] == payload["metrics"]["objective"]
     assert payload["simulations"] <= payload["evaluations"]
-    assert payload["evaluations"] == 12 * (payload["generations"] + 1)
+    population = params_for("suspga").population
+    assert payload["evaluations"] == population * (payload["generations"] + 1)
     # the same run again gives the same answer; progress went to stderr as plain lines
     out2 = io.StringIO()
     main(
@@ -222,3 +224,11 @@ def test_optimize_cli_table_and_flag_errors():
         err = io.StringIO()
         assert main(["optimize", str(KNOWN), "--no-log", *flags], out=io.StringIO(), err=err) == 2
         assert words in err.getvalue() and err.getvalue().count("\n") == 1
+
+
+def test_quadratic_child_is_suspgas_default_and_off_in_gaot_mode():
+    assert params_for("suspga").quadratic and not params_for("gaot").quadratic
+    gaot = scenario.from_mapping(sine_mapping(ga={"mode": "gaot"}))
+    assert not gaot.ga.params.quadratic
+    off = scenario.from_mapping(sine_mapping(ga={"quadratic": False}))
+    assert not off.ga.params.quadratic and off.ga.params.population == 10

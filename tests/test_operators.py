@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from suspga.optim import operators as op
+from suspga.optim.surrogate import TRUST_MARGIN, n_coefficients, quadratic_minimum
 
 LOW = np.array([40000.0, 10000.0, 0.0])
 HIGH = np.array([170000.0, 140000.0, 1.0])
@@ -132,3 +133,61 @@ def test_multi_nonuniform_mutation_moves_every_gene():
     y = op.multi_nonuniform_mutation(x, LOW, HIGH, 1, 100, 3.0, rng)
     assert np.mean(_changed(x, y) == 3) > 0.99
     assert np.all((y >= LOW) & (y <= HIGH))
+
+
+def _bowl(x: np.ndarray, centre: np.ndarray, hessian: np.ndarray) -> np.ndarray:
+    dx = x - centre
+    return 7.0 + 0.5 * np.einsum("ni,ij,nj->n", dx, hessian, dx)
+
+
+def test_quadratic_approximation_finds_an_exact_quadratics_minimum():
+    rng = np.random.default_rng(5)
+    low, high = np.array([40e3, 10e3, -1.0]), np.array([170e3, 140e3, 1.0])
+    centre = np.array([83e3, 61e3, 0.2])
+    scale = high - low
+    a = rng.normal(size=(3, 3))
+    hessian = (a @ a.T + 3 * np.eye(3)) / np.outer(scale, scale)  # positive definite
+    x = low + rng.random((20, 3)) * scale
+    proposal = quadratic_minimum(x, _bowl(x, centre, hessian), low, high)
+    np.testing.assert_allclose(proposal, centre, rtol=1e-6)
+
+
+def test_quadratic_approximation_stays_in_its_trust_region_and_the_bounds():
+    low, high = np.zeros(2), np.ones(2)
+    grid = np.stack(np.meshgrid(np.linspace(0, 1, 4), np.linspace(0, 1, 4)), -1).reshape(-1, 2)
+    # minimum at (2, 0.5), outside the box: the best 8 points are the columns x = 2/3 and
+    # x = 1, whose region (widened by a quarter, clipped) reaches x = 1: the answer (1, 0.5)
+    f = (grid[:, 0] - 2.0) ** 2 + (grid[:, 1] - 0.5) ** 2
+    np.testing.assert_allclose(quadratic_minimum(grid, f, low, high), [1.0, 0.5], atol=1e-7)
+    # minimum at (0.5, 0.5) but the best 8 points all have x >= 2/3 when the others failed
+    f = (grid[:, 0] - 0.5) ** 2 + (grid[:, 1] - 0.5) ** 2
+    f[grid[:, 0] < 0.5] = np.inf
+    p = quadratic_minimum(grid, f, low, high)
+    lowest_x = 2 / 3 - TRUST_MARGIN * (1 - 2 / 3)
+    np.testing.assert_allclose(p, [lowest_x, 0.5], atol=1e-7)
+    # a saddle: the proposal is the lowest point of the fit inside the region
+    rng = np.random.default_rng(1)
+    x = rng.random((12, 2))
+    f = x[:, 0] ** 2 - (x[:, 1] - 0.3) ** 2
+    p = quadratic_minimum(x, f, low, high)
+    best = x[np.argsort(f)[:8]]
+    span = best.max(0) - best.min(0)
+    lo = np.maximum(best.min(0) - TRUST_MARGIN * span, 0)
+    hi = np.minimum(best.max(0) + TRUST_MARGIN * span, 1)
+    assert np.all((p >= lo - 1e-12) & (p <= hi + 1e-12))
+    gx, gy = np.meshgrid(np.linspace(lo[0], hi[0], 201), np.linspace(lo[1], hi[1], 201))
+    assert p[0] ** 2 - (p[1] - 0.3) ** 2 <= (gx**2 - (gy - 0.3) ** 2).min() + 1e-9
+
+
+def test_quadratic_approximation_needs_enough_distinct_finite_points():
+    low, high = np.zeros(2), np.ones(2)
+    assert n_coefficients(2) == 6 and n_coefficients(4) == 15
+    x = np.random.default_rng(2).random((10, 2))
+    f = np.sum((x - 0.4) ** 2, axis=1)
+    assert quadratic_minimum(x[:7], f[:7], low, high) is None  # 7 < 6 + 2
+    doubled = np.vstack([x[:7], x[:7]])
+    assert quadratic_minimum(doubled, np.tile(f[:7], 2), low, high) is None  # duplicates
+    f_failed = f.copy()
+    f_failed[:3] = np.inf  # failed designs are left out: 7 points remain
+    assert quadratic_minimum(x, f_failed, low, high) is None
+    np.testing.assert_allclose(quadratic_minimum(x, f, low, high), [0.4, 0.4], atol=1e-7)

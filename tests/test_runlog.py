@@ -18,6 +18,7 @@ from mcap.reader import make_reader
 from mcap_protobuf.decoder import DecoderFactory
 
 from suspga.logreader import read_log
+from suspga.optim.ga import params_for
 from tests.conftest import (
     DATA,
     ROOT,
@@ -199,8 +200,8 @@ def test_a_killed_run_leaves_a_log_readable_to_its_last_generation(tmp_path):
     assert gens == list(range(len(gens))) and len(gens) >= 3
     # every logged generation is whole: its individuals were flushed with it
     per_generation = np.bincount([i["generation"] for i in record.individuals])
-    assert np.all(per_generation[: len(gens)] == 12)
-    assert record.generations[-1]["evaluations"] == 12 * len(gens)
+    assert np.all(per_generation[: len(gens)] == params_for("suspga").population)
+    assert record.generations[-1]["evaluations"] == params_for("suspga").population * len(gens)
     status, out, _ = run(["report", str(log), "--out", str(tmp_path / "rep")])
     assert status == 0 and "cut short" in out
     for png in (tmp_path / "rep").glob("*.png"):

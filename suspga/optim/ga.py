@@ -10,7 +10,9 @@ Two modes share the operators in :mod:`suspga.optim.operators`:
 - ``suspga``: this project's defaults, measured to need fewer simulations (see
   docs/optimisation.md): a small population, stronger selection, arithmetic and
   heuristic crossover, non-uniform plus boundary and uniform mutation, and the
-  best two kept. Unchanged individuals cost nothing (the evaluation cache).
+  best two kept, and one child per generation proposed by a quadratic fitted to
+  the population (:mod:`suspga.optim.surrogate`). Unchanged individuals cost
+  nothing (the evaluation cache).
 
 Usage::
 
@@ -27,6 +29,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from suspga.optim import operators as op
+from suspga.optim.surrogate import quadratic_minimum
 
 MODES = ("gaot", "suspga")
 
@@ -48,10 +51,13 @@ class GAParams:
             non-uniform).
         b: non-uniform mutation's shape parameter.
         elite: how many of the best old individuals replace the worst new ones.
+        quadratic: replace the last child by the box minimiser of a quadratic fitted
+            to the population (:mod:`suspga.optim.surrogate`; needs at least
+            n_coefficients(d) + 2 distinct individuals: 8 for 2 genes).
     """
 
     mode: str = "suspga"
-    population: int = 12
+    population: int = 10
     generations: int = 100
     q: float = 0.3
     crossover_rate: float = 0.8
@@ -61,6 +67,7 @@ class GAParams:
     uniform_share: float = 0.1
     b: float = 3.0
     elite: int = 2
+    quadratic: bool = True
 
 
 DEFAULTS = {
@@ -76,6 +83,7 @@ DEFAULTS = {
         uniform_share=0.0,
         b=3.0,
         elite=1,
+        quadratic=False,
     ),
     "suspga": GAParams(),
 }
@@ -205,6 +213,10 @@ class GeneticAlgorithm:
             x[nonuniform] = op.nonuniform_mutation(
                 x[nonuniform], self.low, self.high, self.generation + 1, p.generations, p.b, rng
             )
+        if p.quadratic:
+            proposal = quadratic_minimum(self.population, self.objective, self.low, self.high)
+            if proposal is not None:
+                x[-1] = proposal
         return x
 
 
