@@ -23,7 +23,7 @@ from suspga.responses import Responses
 from suspga.roads import RoadInput
 
 FULLPHYSICS = mujoco.mjtState.mjSTATE_FULLPHYSICS
-DEFAULT_MAX_BATCH_BYTES = 256 * 1024 * 1024
+DEFAULT_MAX_BATCH_BYTES = 384 * 1024 * 1024  # ~130 designs of 22.5 s at 1 kHz
 
 
 def default_threads() -> int:
@@ -211,9 +211,13 @@ class BatchSimulator:
 
 def _failure(state: np.ndarray, sensordata: np.ndarray, expected_time: np.ndarray) -> str | None:
     """Why one rollout is unusable, or None. MuJoCo resets a diverging simulation
-    silently (time jumps back); with auto-reset disabled it goes non-finite."""
+    silently (time jumps back); with auto-reset disabled it goes non-finite, and a
+    non-finite state stays so (every later step computes from it), so a finite last
+    sample clears the run and only a failed one is searched for its first bad step."""
     time = state[:, 0]
     bad_time = np.flatnonzero(np.abs(time - expected_time) > 0.5 * (expected_time[0]))
+    if not bad_time.size and np.isfinite(state[-1]).all() and np.isfinite(sensordata[-1]).all():
+        return None
     finite = np.isfinite(state).all(axis=1) & np.isfinite(sensordata).all(axis=1)
     bad = np.flatnonzero(~finite)
     first = min(bad_time[0] if bad_time.size else len(time), bad[0] if bad.size else len(time))
