@@ -158,7 +158,7 @@ class BatchSimulator:
             models,
             self._datas,
             x0,
-            np.concatenate([ctrl, ctrl[:, -1:]], axis=1),
+            ctrl,
             nstep=self.nrecord,
             state=self._buffers[0][:n],
             sensordata=self._buffers[1][:n],
@@ -166,7 +166,8 @@ class BatchSimulator:
         return state, sensordata, static_force
 
     def _controls(self, full: Sequence[Mapping[str, float]]) -> np.ndarray:
-        """Tyre controls (n or 1, nstep, nu) that replay the road under every tyre."""
+        """Tyre controls (n or 1, nstep + 1, nu) that replay the road under every tyre;
+        the extra step beyond the road holds the last control."""
         columns = []
         for tyre in self.kind.tyres:
             rows = {(d[tyre.kt], d[tyre.ct], tyre.behind(d)) for d in full}
@@ -176,15 +177,16 @@ class BatchSimulator:
                 if shared
                 else [(d[tyre.kt], d[tyre.ct], tyre.behind(d)) for d in full]
             )
-            column = np.empty((len(per_design), self.road.nstep))
+            column = np.empty((len(per_design), self.nrecord))
             for i, (kt, ct, behind) in enumerate(per_design):
                 road = self._road_at(behind)
-                column[i] = vehicle.tire_control(kt, ct, road.elevation_m, road.velocity_mps)[
+                column[i, :-1] = vehicle.tire_control(kt, ct, road.elevation_m, road.velocity_mps)[
                     0, :, 0
                 ]
+            column[:, -1] = column[:, -2]
             columns.append(column)
         rows = max(len(c) for c in columns)
-        return np.stack([np.broadcast_to(c, (rows, self.road.nstep)) for c in columns], axis=-1)
+        return np.stack([np.broadcast_to(c, (rows, self.nrecord)) for c in columns], axis=-1)
 
     def _road_at(self, behind_m: float) -> RoadInput:
         if behind_m not in self._delayed:

@@ -11,7 +11,7 @@ Two modes share the operators in :mod:`suspga.optim.operators`:
   docs/optimisation.md): a small population, stronger selection, arithmetic and
   heuristic crossover, non-uniform plus boundary and uniform mutation, and the
   best two kept, and one child per generation proposed by a quadratic fitted to
-  the population (:mod:`suspga.optim.surrogate`). Unchanged individuals cost
+  the population's best (:mod:`suspga.optim.surrogate`). Unchanged individuals cost
   nothing (the evaluation cache).
 
 Usage::
@@ -51,9 +51,9 @@ class GAParams:
             non-uniform).
         b: non-uniform mutation's shape parameter.
         elite: how many of the best old individuals replace the worst new ones.
-        quadratic: replace the last child by the box minimiser of a quadratic fitted
-            to the population (:mod:`suspga.optim.surrogate`; needs at least
-            n_coefficients(d) + 2 distinct individuals: 8 for 2 genes).
+        quadratic: replace the last child by the trust-region minimiser of a quadratic
+            fitted to the population's best n_coefficients(d) + 2 distinct individuals
+            (:mod:`suspga.optim.surrogate`; 8 for 2 genes, off when fewer exist).
     """
 
     mode: str = "suspga"
