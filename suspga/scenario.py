@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -23,7 +23,7 @@ from suspga.errors import InputError
 from suspga.metrics import BODY_FREQ_METHODS
 from suspga.objectives import OBJECTIVES, PAPER_ALPHA, PAPER_LIMITS, PAPER_METRICS, ObjectiveSpec
 from suspga.optim.driver import STOP_DEFAULTS, StopRules
-from suspga.optim.ga import MODES, GAParams, params_for
+from suspga.optim.ga import MODES, GAParams, default_population, params_for
 from suspga.optim.pareto import Constraint, ParetoSpec
 
 INTEGRATORS = {
@@ -435,7 +435,7 @@ def from_mapping(data: Any, *, file: str = "<memory>", base_dir: Path = Path()) 
     objective = _objective(top.raw("objective", {}), file, kind)
     met = _Reader(top.raw("metrics", {}), file, "metrics", {"body_freq"})
     body_freq = met.choice("body_freq", BODY_FREQ_METHODS, "spring")
-    ga = _ga(top.raw("ga", {}), file)
+    ga = _ga(top.raw("ga", {}), file, sum(not g.pinned for g in design))
     algorithm = top.choice("algorithm", ALGORITHMS, "ga")
     pareto = _pareto(top, file, kind) if algorithm == "nsga2" else None
     if algorithm == "ga":
@@ -650,8 +650,8 @@ def _objective(data: Any, file: str, kind: kinds.Kind) -> ObjectiveSpec:
 
 GA_KEYS = {
     "mode", "population", "generations", "seed", "q", "crossover_rate", "heuristic_share",
-    "mutation_rate", "boundary_share", "uniform_share", "b", "elite", "quadratic",
-    "converge_rtol", "stall_generations", "stall_rtol",
+    "mutation_rate", "boundary_share", "uniform_share", "b", "elite", "offspring",
+    "quadratic", "converge_rtol", "stall_generations", "stall_rtol",
 }  # fmt: skip
 
 
@@ -662,9 +662,21 @@ def _whole(r: _Reader, key: str, default: int, *, minimum: int, maximum: int) ->
     return int(value)
 
 
-def _ga(data: Any, file: str) -> GASpec:
+def _offspring(r: _Reader, default: int) -> int:
+    """ga.offspring: 0 (generational) or 2 or more children per generation."""
+    value = r.number("offspring", float(default))
+    if value != int(value) or not (value == 0 or 2 <= value <= MAX_POPULATION):
+        raise r.error(
+            "offspring",
+            f"must be 0 (generational) or a whole number in [2, {MAX_POPULATION}], got {value:g}",
+        )
+    return int(value)
+
+
+def _ga(data: Any, file: str, genes: int) -> GASpec:
     r = _Reader(data, file, "ga", GA_KEYS)
     base = params_for(r.choice("mode", MODES, "suspga"))
+    base = replace(base, population=default_population(base.mode, genes))
     rates = {}
     for key in (
         "q",
@@ -687,6 +699,7 @@ def _ga(data: Any, file: str) -> GASpec:
         generations=_whole(r, "generations", base.generations, minimum=1, maximum=MAX_GENERATIONS),
         b=r.number("b", base.b, positive=True),
         elite=_whole(r, "elite", base.elite, minimum=0, maximum=population - 1),
+        offspring=_offspring(r, base.offspring),
         quadratic=r.flag("quadratic", base.quadratic),
         **rates,
     )

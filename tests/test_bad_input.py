@@ -63,6 +63,14 @@ SCENARIO_CASES = {
         lambda p: sine_mapping(ga={"quadratic": "yes"}),
         ["ga.quadratic", "true or false"],
     ),
+    "one child per generation": (
+        lambda p: sine_mapping(ga={"offspring": 1}),
+        ["ga.offspring", "0 (generational) or a whole number"],
+    ),
+    "fractional children": (
+        lambda p: sine_mapping(ga={"offspring": 2.5}),
+        ["ga.offspring", "got 2.5"],
+    ),
     "missing design": (
         lambda p: {k: v for k, v in sine_mapping().items() if k != "design"},
         ["design", "missing"],

@@ -14,9 +14,10 @@ from suspga import scenario
 from suspga.cli import main
 from suspga.evaluation import Evaluator
 from suspga.optim.driver import StopRules, run_ga
-from suspga.optim.ga import GeneticAlgorithm, params_for
+from suspga.optim.ga import GeneticAlgorithm, _survivors, default_population, params_for
 from suspga.optim.landscape import landscape
 from suspga.optim.problem import CachedObjective, DesignSpace
+from suspga.optim.surrogate import quadratic_minimum
 from suspga.optim.termination import (
     Converged,
     GenerationStats,
@@ -113,8 +114,9 @@ def test_elitism_keeps_the_best_and_the_cache_skips_known_designs(mode):
     result = run_ga(problem, params, np.random.default_rng(4), stop=StopRules(0, 0))
     best = [h.best for h in result.history]
     assert all(b2 <= b1 for b1, b2 in itertools.pairwise(best))
-    # every generation asks for the whole population...
-    assert result.evaluations == params.population * (params.generations + 1)
+    # generation 0 asks for the population, every later one for its children...
+    children = params.offspring or params.population
+    assert result.evaluations == params.population + children * params.generations
     # ...but elites and unchanged copies are not simulated again
     assert result.simulations < result.evaluations
     assert result.simulations == len(problem._cache)
@@ -144,10 +146,11 @@ def test_ga_ask_tell_protocol():
         ga.tell(np.zeros(3))
     ga.tell(np.arange(float(n)))
     assert ga.best[1] == 0.0 and ga.generation == 0
-    ga.ask()
-    ga.tell(np.full(n, 5.0))
-    assert ga.generation == 1
-    assert ga.best[1] == 0.0  # the elite survived
+    children = ga.ask()
+    assert children.shape == (params_for("suspga").offspring, 2)
+    ga.tell(np.full(len(children), 5.0))
+    assert ga.generation == 1 and ga.population.shape == (n, 2)
+    assert ga.best[1] == 0.0  # the best parent survived
 
 
 def _stats(g, best, mean, std):
@@ -191,8 +194,8 @@ def test_optimize_cli_json_reports_the_run():
     assert payload["generations"] <= 6
     assert payload["objective"] == payload["metrics"]["objective"]
     assert payload["simulations"] <= payload["evaluations"]
-    population = params_for("suspga").population
-    assert payload["evaluations"] == population * (payload["generations"] + 1)
+    params = params_for("suspga")
+    assert payload["evaluations"] == params.population + params.offspring * payload["generations"]
     # the same run again gives the same answer; progress went to stderr as plain lines
     out2 = io.StringIO()
     main(
@@ -231,4 +234,62 @@ def test_quadratic_child_is_suspgas_default_and_off_in_gaot_mode():
     gaot = scenario.from_mapping(sine_mapping(ga={"mode": "gaot"}))
     assert not gaot.ga.params.quadratic
     off = scenario.from_mapping(sine_mapping(ga={"quadratic": False}))
-    assert not off.ga.params.quadratic and off.ga.params.population == 10
+    assert not off.ga.params.quadratic
+    assert off.ga.params.population == params_for("suspga").population
+
+
+def test_survivors_are_the_best_distinct_designs_of_parents_and_children():
+    x = np.array([[1.0, 1.0], [2.0, 2.0], [3.0, 3.0], [2.0, 2.0], [4.0, 4.0], [5.0, 5.0]])
+    f = np.array([3.0, 1.0, 2.0, 1.0, 0.5, 2.0])
+    kept_x, kept_f = _survivors(x, f, 4)
+    # sorted by objective; the copy of [2, 2] counts once; the tie 2.0 keeps the earlier row
+    np.testing.assert_array_equal(kept_f, [0.5, 1.0, 2.0, 2.0])
+    np.testing.assert_array_equal(kept_x, [[4, 4], [2, 2], [3, 3], [5, 5]])
+    # copies come back only when there are too few distinct designs
+    kept_x, kept_f = _survivors(x[[1, 3, 4]], f[[1, 3, 4]], 3)
+    np.testing.assert_array_equal(kept_f, [0.5, 1.0, 1.0])
+
+
+def test_steady_state_generation_keeps_a_distinct_population_that_never_worsens():
+    problem = CachedObjective(Bowl(), SPACE)
+    params = params_for("suspga", generations=40)
+    best, sizes, distinct = [], [], []
+
+    def watch(stats, ga):
+        best.append(stats.best)
+        sizes.append(len(ga.population))
+        distinct.append(len(np.unique(ga.population, axis=0)))
+
+    run_ga(problem, params, np.random.default_rng(2), stop=StopRules(0, 0), on_generation=[watch])
+    assert all(b2 <= b1 for b1, b2 in itertools.pairwise(best))
+    assert set(sizes) == {params.population} and set(distinct) == {params.population}
+
+
+def test_quadratic_child_is_not_a_design_the_population_already_holds():
+    # a plane rising from the corner the population holds: the fit's minimum in its
+    # trust region is that corner, exactly, so the last child is the GA's own instead
+    # (the quadratic child draws no random numbers: both runs share one stream)
+    runs = []
+    for quadratic in (True, False):
+        params = params_for("suspga", quadratic=quadratic)
+        ga = GeneticAlgorithm(np.zeros(2), np.ones(2), params, np.random.default_rng(0))
+        x = ga.ask()
+        x[0] = [0.0, 0.0]
+        ga._pending = x.copy()
+        ga.tell(x.sum(axis=1))
+        runs.append((ga, ga.ask()))
+    (ga, with_fit), (_, without) = runs
+    proposal = quadratic_minimum(ga.population, ga.objective, ga.low, ga.high)
+    np.testing.assert_array_equal(proposal, [0.0, 0.0])
+    assert not np.array_equal(without[-1], proposal)
+    np.testing.assert_array_equal(with_fit, without)
+
+
+def test_default_population_is_the_quadratic_fits_support():
+    assert [default_population("suspga", d) for d in (1, 2, 3, 4)] == [8, 8, 12, 17]
+    assert default_population("gaot", 4) == 100
+    two = scenario.from_mapping(sine_mapping())
+    three = scenario.from_mapping(sine_mapping(design__kt=[150000.0, 250000.0]))
+    assert two.ga.params.population == 8 and three.ga.params.population == 12
+    fixed = scenario.from_mapping(sine_mapping(design__kt=[1e5, 2e5], ga={"population": 9}))
+    assert fixed.ga.params.population == 9

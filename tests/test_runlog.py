@@ -200,8 +200,12 @@ def test_a_killed_run_leaves_a_log_readable_to_its_last_generation(tmp_path):
     assert gens == list(range(len(gens))) and len(gens) >= 3
     # every logged generation is whole: its individuals were flushed with it
     per_generation = np.bincount([i["generation"] for i in record.individuals])
-    assert np.all(per_generation[: len(gens)] == params_for("suspga").population)
-    assert record.generations[-1]["evaluations"] == params_for("suspga").population * len(gens)
+    params = params_for("suspga")
+    assert per_generation[0] == params.population
+    assert np.all(per_generation[1 : len(gens)] == params.offspring)
+    assert record.generations[-1]["evaluations"] == (
+        params.population + params.offspring * (len(gens) - 1)
+    )
     status, out, _ = run(["report", str(log), "--out", str(tmp_path / "rep")])
     assert status == 0 and "cut short" in out
     for png in (tmp_path / "rep").glob("*.png"):

@@ -48,7 +48,7 @@ class StopRules:
 # (docs/optimisation.md has the measurements)
 STOP_DEFAULTS = {
     "gaot": StopRules(converge_rtol=1e-3, stall_generations=0),
-    "suspga": StopRules(converge_rtol=0.0, stall_generations=10),
+    "suspga": StopRules(converge_rtol=0.0, stall_generations=20),
 }
 
 

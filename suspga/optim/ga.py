@@ -9,10 +9,13 @@ Two modes share the operators in :mod:`suspga.optim.operators`:
   evaluation counts compare with the report's Table 2 (population x generations).
 - ``suspga``: this project's defaults, measured to need fewer simulations (see
   docs/optimisation.md): a small population, stronger selection, arithmetic and
-  heuristic crossover, non-uniform plus boundary and uniform mutation, and the
-  best two kept, and one child per generation proposed by a quadratic fitted to
-  the population's best (:mod:`suspga.optim.surrogate`). Unchanged individuals cost
-  nothing (the evaluation cache).
+  heuristic crossover, non-uniform plus boundary and uniform mutation, and a
+  steady-state (mu + lambda) generation: two children, the second proposed by a
+  quadratic fitted to the population (:mod:`suspga.optim.surrogate`), and the best
+  ``population`` distinct designs of parents and children survive. The population is
+  the quadratic's support, n_coefficients(d) + 2 (8 for two genes; see
+  :func:`default_population`). Unchanged individuals cost nothing (the evaluation
+  cache).
 
 Usage::
 
@@ -29,7 +32,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from suspga.optim import operators as op
-from suspga.optim.surrogate import quadratic_minimum
+from suspga.optim.surrogate import n_coefficients, quadratic_minimum
 
 MODES = ("gaot", "suspga")
 
@@ -50,14 +53,19 @@ class GAParams:
         uniform_share: share of mutations that are uniform mutations (the rest
             non-uniform).
         b: non-uniform mutation's shape parameter.
-        elite: how many of the best old individuals replace the worst new ones.
+        elite: how many of the best old individuals replace the worst new ones
+            (generational GA only: ``offspring`` 0).
+        offspring: children per generation. 0: a whole new population (a generational
+            GA, as GAOT); otherwise a steady-state (mu + lambda) GA: that many children,
+            and the best ``population`` distinct designs of parents and children
+            survive (elitism is then implicit).
         quadratic: replace the last child by the trust-region minimiser of a quadratic
             fitted to the population's best n_coefficients(d) + 2 distinct individuals
             (:mod:`suspga.optim.surrogate`; 8 for 2 genes, off when fewer exist).
     """
 
     mode: str = "suspga"
-    population: int = 10
+    population: int = 8
     generations: int = 100
     q: float = 0.3
     crossover_rate: float = 0.8
@@ -67,6 +75,7 @@ class GAParams:
     uniform_share: float = 0.1
     b: float = 3.0
     elite: int = 2
+    offspring: int = 2
     quadratic: bool = True
 
 
@@ -83,6 +92,7 @@ DEFAULTS = {
         uniform_share=0.0,
         b=3.0,
         elite=1,
+        offspring=0,
         quadratic=False,
     ),
     "suspga": GAParams(),
@@ -90,8 +100,19 @@ DEFAULTS = {
 
 
 def params_for(mode: str, **overrides: object) -> GAParams:
-    """The mode's defaults with ``overrides`` applied."""
+    """The mode's defaults (for two genes) with ``overrides`` applied."""
     return replace(DEFAULTS[mode], **overrides)
+
+
+def default_population(mode: str, genes: int) -> int:
+    """The mode's population for ``genes`` free genes.
+
+    gaot: the report's 100. suspga: enough distinct designs for the quadratic child's
+    fit, n_coefficients(genes) + 2, and at least 8 (8 for 2 genes, 12 for 3, 17 for 4).
+    """
+    if mode == "gaot":
+        return DEFAULTS["gaot"].population
+    return max(DEFAULTS["suspga"].population, n_coefficients(genes) + 2)
 
 
 @dataclass(frozen=True)
@@ -157,7 +178,7 @@ class GeneticAlgorithm:
         self._pending = None
 
     def ask(self) -> np.ndarray:
-        """The next population to evaluate, (n, d)."""
+        """The next designs to evaluate, (n, d): the initial population, then children."""
         if self.population is None:
             n, d = self.params.population, len(self.low)
             self._pending = self.low + self.rng.random((n, d)) * (self.high - self.low)
@@ -172,7 +193,13 @@ class GeneticAlgorithm:
             raise ValueError("tell() needs one objective per individual of the last ask()")
         new_x, new_f = self._pending, objective
         if self.population is not None:
-            if self.params.elite > 0:
+            if self.params.offspring > 0:
+                new_x, new_f = _survivors(
+                    np.vstack([self.population, new_x]),
+                    np.concatenate([self.objective, new_f]),
+                    self.params.population,
+                )
+            elif self.params.elite > 0:
                 new_x, new_f = _elitism(
                     self.population, self.objective, new_x, new_f, self.params.elite
                 )
@@ -182,7 +209,7 @@ class GeneticAlgorithm:
 
     def _offspring(self) -> np.ndarray:
         p, rng = self.params, self.rng
-        n = self.population.shape[0]
+        n = p.offspring or self.population.shape[0]
         parents_idx = op.geometric_ranking(self.objective, p.q, n, rng)
         x = self.population[parents_idx].copy()
         f = self.objective[parents_idx]
@@ -215,8 +242,8 @@ class GeneticAlgorithm:
             )
         if p.quadratic:
             proposal = quadratic_minimum(self.population, self.objective, self.low, self.high)
-            if proposal is not None:
-                x[-1] = proposal
+            if proposal is not None and not np.any(np.all(self.population == proposal, axis=1)):
+                x[-1] = proposal  # (a design already in the population would teach nothing)
         return x
 
 
@@ -229,3 +256,18 @@ def _elitism(
     x, f = new_x.copy(), new_f.copy()
     x[worst], f[worst] = old_x[keep], old_f[keep]
     return x, f
+
+
+def _survivors(x: np.ndarray, f: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """(mu + lambda) truncation: the n best distinct rows of x (n_all, d), by f (n_all,).
+
+    Ties keep the earlier row (parents come first); a design present twice counts
+    once, so the population does not fill with copies of its best. Copies only come
+    back when fewer than n distinct designs exist.
+    """
+    order = np.argsort(f, kind="stable")
+    _, first = np.unique(x[order], axis=0, return_index=True)
+    is_first = np.zeros(len(order), dtype=bool)
+    is_first[first] = True
+    keep = np.concatenate([order[is_first], order[~is_first]])[:n]
+    return x[keep].copy(), f[keep].copy()
