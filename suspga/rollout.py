@@ -139,7 +139,7 @@ class BatchSimulator:
         for i, (m, values) in enumerate(zip(models, full, strict=True)):
             vehicle.write_parameters(m, values)
             try:
-                eq = vehicle.static_equilibrium(m)
+                eq = vehicle.static_equilibrium(m, self._datas[0])
             except np.linalg.LinAlgError:  # a degenerate design: run it, report it failed
                 self._no_equilibrium.add(i)
                 mujoco.mj_getState(m, self._datas[0], x0[i], FULLPHYSICS)

@@ -304,7 +304,11 @@ class Equilibrium:
 
 
 def static_equilibrium(
-    model: mujoco.MjModel, *, tol: float = 1e-12, max_iter: int = 20
+    model: mujoco.MjModel,
+    data: mujoco.MjData | None = None,
+    *,
+    tol: float = 1e-12,
+    max_iter: int = 20,
 ) -> Equilibrium:
     """Solves qacc(q) = 0 at zero velocity and zero control by Newton's method.
 
@@ -314,13 +318,16 @@ def static_equilibrium(
 
     Args:
         model: the compiled model with its parameters written.
+        data: scratch data of a model of the same sizes, reset and overwritten (a
+            new ``MjData`` costs about a millisecond in Python, ten times the solve);
+            ``None`` makes one.
         tol: stop when max |qacc| (m/s^2) falls below this.
         max_iter: Newton iterations at most.
 
     Returns:
         The equilibrium.
     """
-    data = mujoco.MjData(model)
+    data = mujoco.MjData(model) if data is None else data
     mujoco.mj_resetData(model, data)
     data.ctrl[:] = 0.0
     q = model.qpos0.copy()

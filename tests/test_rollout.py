@@ -12,7 +12,7 @@ import pytest
 from suspga import scenario, vehicle
 from suspga.evaluation import Evaluator
 from suspga.rollout import BatchSimulator
-from tests.conftest import SPREAD, sine_mapping
+from tests.conftest import ROOT, SPREAD, sine_mapping
 
 
 def plain_loop(base: mujoco.MjModel, params: dict, ctrl: np.ndarray, nstep: int):
@@ -115,3 +115,23 @@ def test_failed_design_gets_worst_objective():
     assert np.isfinite(result.metrics["objective"][0])
     assert result.metrics["objective"][1] == np.inf
     assert np.isnan(result.metrics["max_abs_body_accel"][1])
+
+
+@pytest.mark.parametrize("mapping", [sine_mapping(), None], ids=["quarter car", "half car"])
+def test_equilibrium_on_reused_scratch_data_equals_a_fresh_one(mapping):
+    scen = (
+        scenario.from_mapping(mapping)
+        if mapping
+        else scenario.load(ROOT / "scenarios" / "half_car_iso.yaml")
+    )
+    model = scen.build_model()
+    vehicle.write_parameters(model, scen.parameters())
+    scratch = mujoco.MjData(model)
+    scratch.qpos[:] = 0.3
+    scratch.qvel[:] = -2.0
+    scratch.ctrl[:] = 1e4
+    mujoco.mj_step(model, scratch)  # a dirty state, time and warm start
+    fresh = vehicle.static_equilibrium(model)
+    reused = vehicle.static_equilibrium(model, scratch)
+    np.testing.assert_array_equal(reused.state, fresh.state)
+    np.testing.assert_array_equal(reused.tire_forces_n, fresh.tire_forces_n)
