@@ -11,6 +11,7 @@ Methods: this GA in ``gaot`` mode and with suspga's defaults, pymoo's GA, CMA-ES
 search. Needs the ``bench`` extra: ``pip install -e '.[bench]'``.
 
 Run: python benchmarks/bench_optimisers.py [SCENARIO] [--seeds 20] [--grid 41] [--budget 3000]
+         [--methods NAME ...] [--ga KEY=VALUE ...]   (e.g. --ga offspring=0 population=10)
 """
 
 from __future__ import annotations
@@ -109,10 +110,14 @@ def run_random(problem: CachedObjective, seed: int, budget: int) -> None:
     random_search(problem, np.random.default_rng(seed), budget=budget * 10)
 
 
+GA_OVERRIDES: dict[str, float] = {}  # --ga KEY=VALUE, for suspga mode
+
+
 def ga_runner(mode: str) -> Callable[[CachedObjective, int, int], None]:
     def run(problem: CachedObjective, seed: int, budget: int) -> None:
         rng = np.random.default_rng(seed)
-        params = params_for(mode, generations=max(100, budget))
+        extra = GA_OVERRIDES if mode == "suspga" else {}
+        params = params_for(mode, **{"generations": max(100, budget), **extra})
         stop = dataclasses.replace(STOP_DEFAULTS[mode], converge_rtol=0.0, stall_generations=0)
         run_ga(problem, params, rng, stop=stop)
 
@@ -137,7 +142,18 @@ def main() -> None:
     parser.add_argument("--budget", type=int, default=3000, help="simulations per run, at most")
     parser.add_argument("--rtol", type=float, default=0.005)
     parser.add_argument("--methods", nargs="*", default=list(METHODS))
+    parser.add_argument(
+        "--ga",
+        nargs="*",
+        default=[],
+        metavar="KEY=VALUE",
+        help="suspga-mode GA settings to try, e.g. offspring=0 population=10",
+    )
     args = parser.parse_args()
+    for item in args.ga:
+        key, value = item.split("=")
+        kind = type(getattr(params_for("suspga"), key))
+        GA_OVERRIDES[key] = value.lower() == "true" if kind is bool else kind(value)
 
     scen = scenario.load(args.scenario)
     with Evaluator(scen) as ev:

@@ -13,6 +13,8 @@ sections along the time axis.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 from scipy import signal
 
@@ -49,7 +51,14 @@ def wk_sos(sample_rate_hz: float) -> np.ndarray:
 
     Bilinear transform without pre-warping: against the analogue Wk the gain
     error is under 0.2% up to 20 Hz at 1 kHz, and about 1% at 16 Hz at 250 Hz.
+    Designed once per sample rate (the design costs more than filtering two
+    designs' runs).
     """
+    return _wk_sos(float(sample_rate_hz)).copy()
+
+
+@functools.lru_cache(maxsize=8)
+def _wk_sos(sample_rate_hz: float) -> np.ndarray:
     num, den = wk_analog()
     z, p, k = signal.tf2zpk(num, den)
     zd, pd, kd = signal.bilinear_zpk(z, p, k, fs=sample_rate_hz)

@@ -6,7 +6,13 @@ import numpy as np
 import pytest
 
 from suspga.optim import operators as op
-from suspga.optim.surrogate import TRUST_MARGIN, n_coefficients, quadratic_minimum
+from suspga.optim.surrogate import (
+    EXACT_MAX_GENES,
+    TRUST_MARGIN,
+    box_quadratic_minimum,
+    n_coefficients,
+    quadratic_minimum,
+)
 
 LOW = np.array([40000.0, 10000.0, 0.0])
 HIGH = np.array([170000.0, 140000.0, 1.0])
@@ -191,3 +197,33 @@ def test_quadratic_approximation_needs_enough_distinct_finite_points():
     f_failed[:3] = np.inf  # failed designs are left out: 7 points remain
     assert quadratic_minimum(x, f_failed, low, high) is None
     np.testing.assert_allclose(quadratic_minimum(x, f, low, high), [0.4, 0.4], atol=1e-7)
+
+
+@pytest.mark.parametrize("d", [1, 2, 3])
+def test_box_quadratic_minimum_is_the_global_minimum_convex_or_not(d):
+    # against a dense grid of the box: the exact minimiser is feasible and no grid point
+    # is lower; 40 random problems, half of them indefinite
+    rng = np.random.default_rng(d)
+    n = {1: 2001, 2: 201, 3: 41}[d]
+    for trial in range(40):
+        a = rng.normal(size=(d, d))
+        h = a @ a.T if trial % 2 else a + a.T  # positive semi-definite / indefinite
+        g = rng.normal(size=d)
+        lo = rng.uniform(-1, 0, d)
+        hi = lo + rng.uniform(0.1, 2, d)
+        v = box_quadratic_minimum(g, h, lo, hi)
+        assert np.all((v >= lo) & (v <= hi))
+        axes = [np.linspace(lo[i], hi[i], n) for i in range(d)]
+        grid = np.stack(np.meshgrid(*axes), -1).reshape(-1, d)
+        q_grid = grid @ g + 0.5 * np.einsum("ni,ij,nj->n", grid, h, grid)
+        assert g @ v + 0.5 * v @ h @ v <= q_grid.min() + 1e-12
+
+
+def test_box_quadratic_minimum_beyond_the_exact_size_uses_a_local_search():
+    d = EXACT_MAX_GENES + 1
+    rng = np.random.default_rng(0)
+    a = rng.normal(size=(d, d))
+    h = a @ a.T + d * np.eye(d)  # convex: the local search finds the one minimum
+    inside = rng.uniform(0.3, 0.7, d)
+    v = box_quadratic_minimum(-h @ inside, h, np.zeros(d), np.ones(d))
+    np.testing.assert_allclose(v, inside, atol=1e-6)

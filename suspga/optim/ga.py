@@ -32,7 +32,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from suspga.optim import operators as op
-from suspga.optim.surrogate import n_coefficients, quadratic_minimum
+from suspga.optim.surrogate import first_distinct, n_coefficients, quadratic_minimum
 
 MODES = ("gaot", "suspga")
 
@@ -153,6 +153,7 @@ class GeneticAlgorithm:
         self.population: np.ndarray | None = None  # (n, d), evaluated
         self.objective: np.ndarray | None = None  # (n,)
         self._pending: np.ndarray | None = None
+        self._fit: tuple[bytes, np.ndarray | None] | None = None  # last fit, by its input
 
     @property
     def best(self) -> tuple[np.ndarray, float]:
@@ -241,10 +242,19 @@ class GeneticAlgorithm:
                 x[nonuniform], self.low, self.high, self.generation + 1, p.generations, p.b, rng
             )
         if p.quadratic:
-            proposal = quadratic_minimum(self.population, self.objective, self.low, self.high)
+            proposal = self._quadratic_child()
             if proposal is not None and not np.any(np.all(self.population == proposal, axis=1)):
                 x[-1] = proposal  # (a design already in the population would teach nothing)
         return x
+
+    def _quadratic_child(self) -> np.ndarray | None:
+        """The quadratic fit's proposal for the current population (a population that
+        did not change since the last generation gets the same proposal without a refit)."""
+        key = self.population.tobytes() + self.objective.tobytes()
+        if self._fit is None or self._fit[0] != key:
+            proposal = quadratic_minimum(self.population, self.objective, self.low, self.high)
+            self._fit = (key, proposal)
+        return None if self._fit[1] is None else self._fit[1].copy()
 
 
 def _elitism(
@@ -266,8 +276,7 @@ def _survivors(x: np.ndarray, f: np.ndarray, n: int) -> tuple[np.ndarray, np.nda
     back when fewer than n distinct designs exist.
     """
     order = np.argsort(f, kind="stable")
-    _, first = np.unique(x[order], axis=0, return_index=True)
     is_first = np.zeros(len(order), dtype=bool)
-    is_first[first] = True
+    is_first[first_distinct(x[order])] = True
     keep = np.concatenate([order[is_first], order[~is_first]])[:n]
     return x[keep].copy(), f[keep].copy()

@@ -5,15 +5,21 @@ two genes) are fitted, by least squares, with a full quadratic
 q(u) = c + g.u + u.H.u/2 in the unit box u = (x - low)/(high - low); the minimiser of q
 over their bounding box, widened by a quarter of its size on each side and clipped to
 the bounds (a trust region: the fit is not trusted far from its data), is proposed as
-one child per generation. This is the quadratic-approximation operator of hybrid
-real-coded GAs (Deep & Das, "Quadratic approximation based hybrid genetic algorithm for
-function optimization", Applied Mathematics and Computation 203, 2008), fitted to the
-population's best rather than to three points. It costs one simulation per generation
-and no random draws; on a smooth valley it jumps to the bottom in a generation or two,
-and where the fit is poor the proposal is one more child that selection discards.
+one child per generation. The minimiser is exact and global, convex fit or not
+(:func:`box_quadratic_minimum` enumerates the active sets).
+
+This is the quadratic-approximation operator of hybrid real-coded GAs (Deep & Das,
+"Quadratic approximation based hybrid genetic algorithm for function optimization",
+Applied Mathematics and Computation 203, 2008), fitted to the population's best rather
+than to three points. It costs one simulation per generation and no random draws; on a
+smooth valley it jumps to the bottom in a generation or two, and where the fit is poor
+the proposal is one more child that selection discards.
 """
 
 from __future__ import annotations
+
+import functools
+import itertools
 
 import numpy as np
 from scipy import optimize
@@ -26,11 +32,32 @@ def n_coefficients(d: int) -> int:
     return 1 + d + d * (d + 1) // 2
 
 
+def first_distinct(x: np.ndarray) -> np.ndarray:
+    """Indices of the first occurrence of each distinct row of x (n, d), in order.
+
+    Exact (bitwise) comparison, as the evaluation cache keys designs; a dictionary of
+    row bytes is faster than ``np.unique(axis=0)`` for the few rows of a population.
+    """
+    seen: set[bytes] = set()
+    first = []
+    for i, row in enumerate(np.ascontiguousarray(x)):
+        key = row.tobytes()
+        if key not in seen:
+            seen.add(key)
+            first.append(i)
+    return np.array(first, dtype=int)
+
+
+@functools.lru_cache(maxsize=16)
+def _upper(d: int) -> tuple[np.ndarray, np.ndarray]:
+    """Row and column indices of the upper triangle (i <= j) of a d x d matrix."""
+    return np.triu_indices(d)
+
+
 def _features(u: np.ndarray) -> np.ndarray:
     """(n, n_coefficients) design matrix: 1, u_i, u_i u_j (i <= j)."""
-    n, d = u.shape
-    i, j = np.triu_indices(d)
-    return np.hstack([np.ones((n, 1)), u, u[:, i] * u[:, j]])
+    i, j = _upper(u.shape[1])
+    return np.hstack([np.ones((len(u), 1)), u, u[:, i] * u[:, j]])
 
 
 def quadratic_minimum(
@@ -54,8 +81,7 @@ def quadratic_minimum(
     keep = np.isfinite(f)
     order = np.argsort(f[keep], kind="stable")
     xs, fs = x[keep][order], f[keep][order]
-    _, first = np.unique(xs, axis=0, return_index=True)  # first = best of each design
-    best = np.sort(first)[:k]
+    best = first_distinct(xs)[:k]  # the best of each design, best first
     if len(best) < k:
         return None
     u, fv = (xs[best] - low) / (high - low), fs[best]
@@ -63,30 +89,71 @@ def quadratic_minimum(
     coef, *_ = np.linalg.lstsq(_features(u), (fv - fv[0]) / scale, rcond=None)
     g = coef[1 : 1 + d]
     h = np.zeros((d, d))
-    i, j = np.triu_indices(d)
+    i, j = _upper(d)
     h[i, j] += coef[1 + d :]
     h = h + h.T  # d2/du_i du_j of sum c_ij u_i u_j (i <= j): diagonal 2 c_ii
     span = u.max(axis=0) - u.min(axis=0)
     lo = np.maximum(u.min(axis=0) - TRUST_MARGIN * span, 0.0)
     hi = np.minimum(u.max(axis=0) + TRUST_MARGIN * span, 1.0)
+    return low + box_quadratic_minimum(g, h, lo, hi) * (high - low)
 
-    try:  # a convex fit whose stationary point is inside the region: that point, exactly
-        np.linalg.cholesky(h)
-        inside = np.linalg.solve(h, -g)
-        if np.all((inside >= lo) & (inside <= hi)):
-            return low + inside * (high - low)
-    except np.linalg.LinAlgError:
-        pass
 
-    def q(v: np.ndarray) -> tuple[float, np.ndarray]:
-        return float(g @ v + 0.5 * v @ h @ v), g + h @ v
+EXACT_MAX_GENES = 6  # 3^6 = 729 active sets; beyond, a local quasi-Newton search
 
-    res = optimize.minimize(
-        q,
-        u[0],
-        jac=True,
-        method="L-BFGS-B",
-        bounds=list(zip(lo, hi, strict=True)),
-        options={"ftol": 1e-15, "gtol": 1e-12},
-    )
-    return low + np.clip(res.x, lo, hi) * (high - low)
+
+def box_quadratic_minimum(
+    g: np.ndarray, h: np.ndarray, lo: np.ndarray, hi: np.ndarray
+) -> np.ndarray:
+    """The minimiser of q(v) = g.v + v.h.v/2 over the box lo <= v <= hi, (d,).
+
+    Exact and global for d <= EXACT_MAX_GENES, convex or not: a minimiser is a KKT
+    point, each coordinate at its lower bound, its upper bound, or free with the
+    free coordinates' gradient zero; all 3^d such points are formed and the lowest
+    feasible one is taken (on ties, the first in the enumeration). Beyond that, a
+    bounded quasi-Newton search from the box centre.
+
+    Args:
+        g: (d,) gradient at v = 0.
+        h: (d, d) symmetric Hessian.
+        lo: (d,) lower corner.
+        hi: (d,) upper corner, >= lo.
+    """
+    d = len(g)
+    if d > EXACT_MAX_GENES:
+        res = optimize.minimize(
+            lambda v: (float(g @ v + 0.5 * v @ h @ v), g + h @ v),
+            0.5 * (lo + hi),
+            jac=True,
+            method="L-BFGS-B",
+            bounds=list(zip(lo, hi, strict=True)),
+            options={"ftol": 1e-15, "gtol": 1e-12},
+        )
+        return np.clip(res.x, lo, hi)
+    best, best_q = None, np.inf
+    tol = 1e-12 * (1.0 + np.abs(hi - lo))
+    for upper, free, fixed in _active_sets(d):
+        v = np.where(upper, hi, lo)
+        if free.size:
+            rhs = -(g[free] + h[free][:, fixed] @ v[fixed])
+            try:
+                vf = np.linalg.solve(h[free][:, free], rhs)
+            except np.linalg.LinAlgError:  # a flat direction: its bounds are enumerated too
+                continue
+            if np.any(vf < lo[free] - tol[free]) or np.any(vf > hi[free] + tol[free]):
+                continue
+            v[free] = np.clip(vf, lo[free], hi[free])
+        q = float(g @ v + 0.5 * v @ h @ v)
+        if q < best_q:
+            best, best_q = v, q
+    return best
+
+
+@functools.lru_cache(maxsize=EXACT_MAX_GENES)
+def _active_sets(d: int) -> tuple[tuple[np.ndarray, np.ndarray, np.ndarray], ...]:
+    """Every (at upper bound (d,) bool, free indices, fixed indices) of d coordinates,
+    each coordinate at its lower bound, its upper bound or free (3^d sets)."""
+    sets = []
+    for pattern in itertools.product((0, 1, 2), repeat=d):  # lower, upper, free
+        p = np.array(pattern)
+        sets.append((p == 1, np.flatnonzero(p == 2), np.flatnonzero(p != 2)))
+    return tuple(sets)
