@@ -37,6 +37,15 @@ ROOT = Path(__file__).resolve().parent.parent
 FULL = mujoco.mjtState.mjSTATE_FULLPHYSICS
 
 
+def cpu_times() -> np.ndarray | None:
+    """This machine's cumulative CPU times (user .. steal) from /proc/stat, or None."""
+    try:
+        fields = Path("/proc/stat").read_text().splitlines()[0].split()[1:9]
+    except OSError:
+        return None
+    return np.array([float(v) for v in fields])
+
+
 def best_of(repeat, fn):
     times = []
     for _ in range(repeat):
@@ -130,6 +139,7 @@ def throughput(args) -> None:
         default_models, datas[1], x0, ctrl, nstep=nstep
     )
     # interleaved rounds, best of each: drift on a shared machine hits all alike
+    cpu0 = cpu_times()
     rows = {name: float("inf") for name in variants}
     for _ in range(args.repeat):
         for name, fn in variants.items():
@@ -170,6 +180,11 @@ def throughput(args) -> None:
         f"us/step, 1 thread: suspga model {min_1 / steps * 1e6:.3f}, "
         f"MuJoCo default pipeline {rows['MuJoCo default pipeline, 1 thread'] / steps * 1e6:.3f}"
     )
+    cpu1 = cpu_times()
+    if cpu0 is not None and cpu1 is not None:
+        # a virtual machine's steal time: what the host gave to others while we ran
+        d = cpu1 - cpu0
+        print(f"CPU steal during the timings: {d[7] / d.sum():.1%} of this machine's CPU time")
 
 
 def timestep_sweep() -> None:

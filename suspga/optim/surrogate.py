@@ -134,18 +134,29 @@ def box_quadratic_minimum(
     for upper, free, fixed in _active_sets(d):
         v = np.where(upper, hi, lo)
         if free.size:
-            rhs = -(g[free] + h[free][:, fixed] @ v[fixed])
-            try:
-                vf = np.linalg.solve(h[free][:, free], rhs)
-            except np.linalg.LinAlgError:  # a flat direction: its bounds are enumerated too
-                continue
-            if np.any(vf < lo[free] - tol[free]) or np.any(vf > hi[free] + tol[free]):
+            vf = _stationary(g, h, v, free, fixed)
+            if vf is None or np.any(vf < lo[free] - tol[free]) or np.any(vf > hi[free] + tol[free]):
                 continue
             v[free] = np.clip(vf, lo[free], hi[free])
         q = float(g @ v + 0.5 * v @ h @ v)
         if q < best_q:
             best, best_q = v, q
     return best
+
+
+def _stationary(
+    g: np.ndarray, h: np.ndarray, v: np.ndarray, free: np.ndarray, fixed: np.ndarray
+) -> np.ndarray | None:
+    """The free coordinates where q's gradient in them is zero, the others held at v;
+    None when h is singular there (a flat direction: its bounds are enumerated too)."""
+    rhs = -(g[free] + h[free][:, fixed] @ v[fixed])
+    if free.size == 1:  # a division (four of the nine sets for two genes)
+        k = free[0]
+        return None if h[k, k] == 0.0 else rhs / h[k, k]
+    try:
+        return np.linalg.solve(h[free][:, free], rhs)
+    except np.linalg.LinAlgError:
+        return None
 
 
 @functools.lru_cache(maxsize=EXACT_MAX_GENES)
