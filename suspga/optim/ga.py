@@ -43,7 +43,8 @@ class GAParams:
 
     Attributes:
         mode: ``gaot`` or ``suspga``.
-        population: individuals per generation.
+        population: individuals kept from one generation to the next (mu); a
+            generational GA (``offspring`` 0) also breeds that many children.
         generations: generation limit Gmax (also the non-uniform mutation's Gmax).
         q: geometric ranking's probability of selecting the best.
         crossover_rate: probability that a selected pair is crossed.
