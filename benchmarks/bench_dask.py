@@ -15,8 +15,8 @@ import dataclasses
 import time
 from pathlib import Path
 
-from suspga import scenario
-from suspga.executors import DaskExecutor
+from suspga import config
+from suspga.sim.executors import DaskExecutor
 from suspga.study import run_study
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -28,7 +28,7 @@ def main() -> None:
     parser.add_argument("--rounds", type=int, default=2)
     parser.add_argument("--population", type=int, default=None)
     args = parser.parse_args()
-    scen = scenario.load(args.scenario)
+    scen = config.load(args.scenario)
     params = scen.ga.params
     if args.population:
         params = dataclasses.replace(params, population=args.population)

@@ -18,7 +18,9 @@ from pathlib import Path
 
 from _timing import add_timer  # benchmarks/ is the script folder, on sys.path when run
 
-from suspga import evaluation, runlog, scenario
+from suspga import config
+from suspga.log import writer as runlog
+from suspga.sim import evaluation
 from suspga.study import run_study
 
 LOG_COST = {"log": 0.0}  # seconds spent in the log's own code in the logged runs
@@ -36,7 +38,7 @@ def main() -> None:
     parser.add_argument("scenario", nargs="?", default=str(ROOT / "scenarios" / "paper_pa42.yaml"))
     parser.add_argument("--rounds", type=int, default=3)
     args = parser.parse_args()
-    scen = scenario.load(args.scenario)
+    scen = config.load(args.scenario)
     times = {"no log": [], "log": []}
     cpu = {"no log": [], "log": []}
     inside = []

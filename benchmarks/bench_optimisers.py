@@ -24,13 +24,13 @@ from pathlib import Path
 
 import numpy as np
 
-from suspga import scenario
-from suspga.evaluation import Evaluator
+from suspga import config
 from suspga.optim.baselines import local_search, random_search
 from suspga.optim.driver import STOP_DEFAULTS, run_ga
 from suspga.optim.ga import params_for
 from suspga.optim.landscape import landscape
 from suspga.optim.problem import CachedObjective, DesignSpace
+from suspga.sim.evaluation import Evaluator
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -155,7 +155,7 @@ def main() -> None:
         kind = type(getattr(params_for("suspga"), key))
         GA_OVERRIDES[key] = value.lower() == "true" if kind is bool else kind(value)
 
-    scen = scenario.load(args.scenario)
+    scen = config.load(args.scenario)
     with Evaluator(scen) as ev:
         space = DesignSpace.from_genes(scen.genes)
         t0 = time.perf_counter()

@@ -13,7 +13,8 @@ ratios are fair on a shared, noisy machine:
 Then the timestep sweep: the largest dt whose metrics stay within 0.5 % of the
 exact linear solution on the sine and the measured rough road.
 
-Run: python benchmarks/bench_rollout.py [--designs 100] [--seconds 22.5] [--repeat 3]
+Run: python benchmarks/bench_rollout.py [--designs 100] [--seconds 22.5] [--repeat 3] [--docs]
+(--docs writes the output, with the command and date, into docs/performance.md)
 """
 
 from __future__ import annotations
@@ -21,17 +22,24 @@ from __future__ import annotations
 import argparse
 import copy
 import dataclasses
+import sys
 import time
 from pathlib import Path
 
 import mujoco
 import numpy as np
+from _timing import Report
 from mujoco import rollout as mj_rollout
 
-from suspga import linear, metrics, scenario, vehicle
-from suspga.evaluation import Evaluator
-from suspga.objectives import objective
-from suspga.rollout import BatchSimulator, default_threads
+from suspga import config
+from suspga.config.scenario import Scenario
+from suspga.ride.objectives import objective
+from suspga.roads.files import read_profile
+from suspga.roads.profile import ProfileRoad
+from suspga.sim.equilibrium import static_equilibrium
+from suspga.sim.evaluation import Evaluator
+from suspga.sim.model import build_model, write_parameters
+from suspga.sim.rollout import BatchSimulator, default_threads
 
 ROOT = Path(__file__).resolve().parent.parent
 FULL = mujoco.mjtState.mjSTATE_FULLPHYSICS
@@ -55,7 +63,7 @@ def best_of(repeat, fn):
     return min(times)
 
 
-def make_scenario(seconds: float, timestep: float = 0.001) -> scenario.Scenario:
+def make_scenario(seconds: float, timestep: float = 0.001) -> Scenario:
     data = {
         "name": "bench",
         "vehicle": {"tire_damping": 850.0},
@@ -70,10 +78,10 @@ def make_scenario(seconds: float, timestep: float = 0.001) -> scenario.Scenario:
         "simulation": {"timestep": timestep},
         "design": {"ks": [40000, 170000], "cs": [10000, 140000]},
     }
-    return scenario.from_mapping(data)
+    return config.from_mapping(data)
 
 
-def throughput(args) -> None:
+def throughput(args, out: Report) -> None:
     scen = make_scenario(args.seconds)
     rng = np.random.default_rng(0)
     designs = [
@@ -85,7 +93,7 @@ def throughput(args) -> None:
         )
     ]
     params = [scen.parameters(d) for d in designs]
-    base = scen.build_model()
+    base = build_model(scen)
     road = scen.road_input()
     nstep = road.nstep
     steps = args.designs * nstep
@@ -95,13 +103,12 @@ def throughput(args) -> None:
     models, x0 = [], []
     for p in params:
         m = copy.copy(base)
-        vehicle.write_parameters(m, p)
+        write_parameters(m, scen.kind, p)
         models.append(m)
-        x0.append(vehicle.static_equilibrium(m).state)
+        x0.append(static_equilibrium(m).state)
     x0 = np.array(x0)
-    ctrl = vehicle.tire_control(
-        params[0]["kt"], params[0]["ct"], road.elevation_m, road.velocity_mps
-    )
+    # the tyre replays the road: ctrl = kt*zg + ct*zg', (1, nstep, 1)
+    ctrl = (params[0]["kt"] * road.elevation_m + params[0]["ct"] * road.velocity_mps)[None, :, None]
 
     def plain():
         for m, s in zip(models, x0, strict=True):
@@ -116,13 +123,13 @@ def throughput(args) -> None:
     default_models = []
     for p in params:
         m = copy.copy(default_model)
-        vehicle.write_parameters(m, p)
+        write_parameters(m, scen.kind, p)
         default_models.append(m)
 
     counts = sorted({1, nthread})
     pools = {n: mj_rollout.Rollout(nthread=n) for n in counts}
     datas = {n: [mujoco.MjData(base) for _ in range(n)] for n in counts}
-    sims = {n: BatchSimulator(base, road, nthread=n) for n in counts}
+    sims = {n: BatchSimulator(base, scen.kind, road, nthread=n) for n in counts}
     evaluators = {n: Evaluator(scen, threads=n) for n in counts}
     variants = {"plain mj_step loop": plain}
     for n in counts:
@@ -150,13 +157,13 @@ def throughput(args) -> None:
         evaluators[n].close()
 
     base_t = rows["plain mj_step loop"]
-    print(
+    out.print(
         f"{args.designs} designs x {args.seconds} s at 1 kHz = {steps / 1e6:.2f} M steps, "
         f"{nthread} cores\n"
     )
-    print(f"{'path':<44} {'s':>7} {'M steps/s':>10} {'us/step':>8} {'x plain':>8}")
+    out.print(f"{'path':<44} {'s':>7} {'M steps/s':>10} {'us/step':>8} {'x plain':>8}")
     for name, t in rows.items():
-        print(
+        out.print(
             f"{name:<44} {t:7.3f} {steps / t / 1e6:10.3f} {t / steps * 1e6:8.3f} {base_t / t:8.2f}"
         )
     n = nthread
@@ -168,15 +175,15 @@ def throughput(args) -> None:
     ev_1 = rows["suspga Evaluator (+metrics), 1 thread(s)"]
     ev_n = rows[f"suspga Evaluator (+metrics), {n} thread(s)"]
     min_1 = rows["minimal rollout, 1 thread(s)"]
-    print()
-    print(f"BatchSimulator / minimal rollout speed, {n} threads: {minimal_n / sim_n:.3f}")
-    print(f"Evaluator / minimal rollout speed, {n} threads:      {minimal_n / ev_n:.3f}")
+    out.print()
+    out.print(f"BatchSimulator / minimal rollout speed, {n} threads: {minimal_n / sim_n:.3f}")
+    out.print(f"Evaluator / minimal rollout speed, {n} threads:      {minimal_n / ev_n:.3f}")
     if n > 1:
-        print(
+        out.print(
             f"speed-up 1 -> {n} threads: minimal {min_1 / minimal_n:.3f}, "
             f"BatchSimulator {sim_1 / sim_n:.3f}, Evaluator {ev_1 / ev_n:.3f}"
         )
-    print(
+    out.print(
         f"us/step, 1 thread: suspga model {min_1 / steps * 1e6:.3f}, "
         f"MuJoCo default pipeline {rows['MuJoCo default pipeline, 1 thread'] / steps * 1e6:.3f}"
     )
@@ -184,18 +191,20 @@ def throughput(args) -> None:
     if cpu0 is not None and cpu1 is not None:
         # a virtual machine's steal time: what the host gave to others while we ran
         d = cpu1 - cpu0
-        print(f"CPU steal during the timings: {d[7] / d.sum():.1%} of this machine's CPU time")
+        out.print(f"CPU steal during the timings: {d[7] / d.sum():.1%} of this machine's CPU time")
 
 
-def timestep_sweep() -> None:
+def timestep_sweep(out: Report) -> None:
     spread = [
         {"ks": k, "cs": c}
         for k in (40000.0, 105000.0, 170000.0)
         for c in (10000.0, 75000.0, 140000.0)
     ]
     sorel = ROOT / "tests" / "data" / "sorel_profile_1.txt"
-    print("\nlargest relative error against the exact linear solution, 9 designs over the bounds")
-    print(
+    out.print(
+        "\nlargest relative error against the exact linear solution, 9 designs over the bounds"
+    )
+    out.print(
         f"{'road':<12} {'integrator':<12} {'dt (ms)':>8} {'worst metric':<28} {'error %':>8} "
         f"{'worst w/o jerk':<28} {'error %':>8}"
     )
@@ -217,27 +226,20 @@ def timestep_sweep() -> None:
                 simulation=dataclasses.replace(scen.simulation, integrator=integrator),
             )
             if road_name == "rough":
-                scen = dataclasses.replace(
-                    scen,
-                    road=scenario.roads.ProfileRoad(
-                        scenario.road_files.read_profile(sorel), str(sorel)
-                    ),
-                )
-            try:
-                scenario._check_run(scen, *(scenario._Reader({}, "b", "", set()),) * 2)
-            except scenario.InputError:
-                print(f"{label:<12} {integrator:<12} {dt * 1e3:8.2f}  unstable")
+                scen = dataclasses.replace(scen, road=ProfileRoad(read_profile(sorel), str(sorel)))
+            if dt >= config.max_stable_timestep(scen):
+                out.print(f"{label:<12} {integrator:<12} {dt * 1e3:8.2f}  unstable")
                 continue
             with Evaluator(scen) as ev:
                 sim = ev.evaluate(spread)
             params = [scen.parameters(d) for d in spread]
-            exact = metrics.ride_metrics(linear.linear_responses(params, scen.road_input()), params)
+            exact = scen.kind.ride_metrics(scen.kind.exact(params, scen.road_input), params)
             exact["objective"] = objective(exact, scen.objective)
             err = {k: float(np.max(np.abs(sim.metrics[k] / exact[k] - 1))) * 100 for k in exact}
             worst = max(err, key=err.get)
             rest = {k: v for k, v in err.items() if k != "max_abs_body_jerk"}
             worst2 = max(rest, key=rest.get)
-            print(
+            out.print(
                 f"{label:<12} {integrator:<12} {dt * 1e3:8.2f} {worst:<28} {err[worst]:8.3f} "
                 f"{worst2:<28} {rest[worst2]:8.3f}"
             )
@@ -249,10 +251,15 @@ def main() -> None:
     parser.add_argument("--seconds", type=float, default=22.5)
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--no-sweep", action="store_true")
+    parser.add_argument(
+        "--docs", action="store_true", help="also write the output into docs/performance.md"
+    )
     args = parser.parse_args()
-    throughput(args)
+    out = Report("rollout", "python benchmarks/bench_rollout.py " + " ".join(sys.argv[1:]))
+    throughput(args, out)
     if not args.no_sweep:
-        timestep_sweep()
+        timestep_sweep(out)
+    out.write_docs(args.docs)
 
 
 if __name__ == "__main__":

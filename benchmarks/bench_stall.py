@@ -17,11 +17,11 @@ from pathlib import Path
 
 import numpy as np
 
-from suspga import scenario
-from suspga.evaluation import Evaluator
+from suspga import config
 from suspga.optim.driver import StopRules, run_ga
 from suspga.optim.landscape import landscape
 from suspga.optim.problem import CachedObjective, DesignSpace
+from suspga.sim.evaluation import Evaluator
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -36,7 +36,7 @@ def main() -> None:
         "--generations", type=int, nargs="+", default=None, help="stall generations (scenario's)"
     )
     args = parser.parse_args()
-    scen = scenario.load(args.scenario)
+    scen = config.load(args.scenario)
     space = DesignSpace.from_genes(scen.genes)
     with Evaluator(scen) as ev:
         f_star = landscape(CachedObjective(ev.evaluate, space), grid=args.grid).optimum_objective

@@ -10,18 +10,20 @@ seed 0) and splits its wall time into
 then checks the best design's metrics against the exact linear solution. Ratios, not
 absolute times, are the figures to compare on a shared machine.
 
-Run: python benchmarks/bench_study.py [--rounds 3] [SCENARIO]
+Run: python benchmarks/bench_study.py [--rounds 3] [--docs] [SCENARIO]
 """
 
 from __future__ import annotations
 
 import argparse
+import sys
 import time
 
 import numpy as np
-from _timing import add_timer  # benchmarks/ is the script folder, on sys.path when run
+from _timing import Report, add_timer  # benchmarks/ is the script folder, on sys.path
 
-from suspga import evaluation, kinds, rollout, scenario
+from suspga import config
+from suspga.sim import evaluation, rollout
 from suspga.study import run_study
 
 SPENT = {"rollout": 0.0, "evaluate": 0.0}
@@ -33,10 +35,14 @@ add_timer(evaluation.Evaluator, "evaluate", SPENT, "evaluate")
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("scenario", nargs="?", default=str(scenario.default_scenario_path()))
+    parser.add_argument("scenario", nargs="?", default=str(config.default_scenario_path()))
     parser.add_argument("--rounds", type=int, default=3)
+    parser.add_argument(
+        "--docs", action="store_true", help="also write the output into docs/performance.md"
+    )
     args = parser.parse_args()
-    scen = scenario.load(args.scenario)
+    out = Report("study", "python benchmarks/bench_study.py " + " ".join(sys.argv[1:]))
+    scen = config.load(args.scenario)
     rows = []
     for _ in range(args.rounds):
         SPENT.update(rollout=0.0, evaluate=0.0)
@@ -44,36 +50,35 @@ def main() -> None:
         study = run_study(scen, scen.ga.params, scen.ga.seed, stop=scen.ga.stop)
         wall = time.perf_counter() - t0
         rows.append((wall, SPENT["rollout"], SPENT["evaluate"] - SPENT["rollout"], study))
-    print(
+    out.print(
         f"{scen.name}: {study.result.simulations} simulations of {scen.nstep} steps, "
         f"{study.result.evaluations} evaluations, {study.result.history[-1].generation} "
         "generations\n"
     )
-    print(f"{'round':<7}{'wall s':>8}{'rollouts':>10}{'metrics':>10}{'GA etc.':>10}")
+    out.print(f"{'round':<7}{'wall s':>8}{'rollouts':>10}{'metrics':>10}{'GA etc.':>10}")
     for i, (wall, roll, met, _) in enumerate(rows, 1):
         other = wall - roll - met
-        print(f"{i:<7}{wall:>8.2f}{roll / wall:>10.1%}{met / wall:>10.1%}{other / wall:>10.1%}")
+        out.print(f"{i:<7}{wall:>8.2f}{roll / wall:>10.1%}{met / wall:>10.1%}{other / wall:>10.1%}")
     best = min(rows, key=lambda r: r[0])
     wall, roll, met, study = best
     steps = study.result.simulations * scen.nstep
-    print(
+    out.print(
         f"\nbest round: {wall:.2f} s wall; rollouts {roll:.2f} s = "
         f"{roll / steps * 1e6 * 2:.2f} us per step per thread (2 threads); "
         f"GA bookkeeping and the rest {(wall - roll - met) / wall:.2%} of the wall time"
     )
     params = [scen.parameters(study.design)]
-    exact = scen.kind.ride_metrics(
-        kinds.linear_responses(scen.kind, params, scen.road_input), params
-    )
+    exact = scen.kind.ride_metrics(scen.kind.exact(params, scen.road_input), params)
     worst = max(
         (abs(study.metrics[k] / exact[k][0] - 1.0), k)
         for k in exact
         if k != "max_abs_body_jerk" and np.isfinite(exact[k][0]) and exact[k][0] != 0
     )
-    print(
+    out.print(
         f"best design's metrics against the exact solution: worst {worst[0]:.3%} ({worst[1]}; "
         "jerk excluded, docs/design.md)"
     )
+    out.write_docs(args.docs)
 
 
 if __name__ == "__main__":

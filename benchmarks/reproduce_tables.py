@@ -15,11 +15,11 @@ from pathlib import Path
 
 import numpy as np
 
-from suspga import scenario
-from suspga.evaluation import Evaluator
+from suspga import config
 from suspga.optim.driver import STOP_DEFAULTS, run_ga
 from suspga.optim.ga import params_for
 from suspga.optim.problem import CachedObjective, DesignSpace
+from suspga.sim.evaluation import Evaluator
 
 ROOT = Path(__file__).resolve().parent.parent
 RUNS = [(100, 100), (200, 100), (300, 100), (300, 300)]
@@ -32,7 +32,7 @@ def main() -> None:
     parser.add_argument("--only", type=int, nargs="+", help="run just these (1-4), e.g. --only 3 4")
     args = parser.parse_args()
     chosen = args.only or list(range(1, args.runs + 1))
-    scen = scenario.load(args.scenario)
+    scen = config.load(args.scenario)
     rows = []
     with Evaluator(scen) as ev:
         space = DesignSpace.from_genes(scen.genes)

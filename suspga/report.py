@@ -2,13 +2,16 @@
 
 Each function takes computed data and a path, draws one PNG and writes it
 atomically (a temporary file renamed into place), so an interrupted run never
-leaves a half-written figure.
+leaves a half-written figure. :func:`figures` chooses a log's figure set from what
+it records: the optimiser (GA or NSGA-II) and the vehicle kind, whose plot table
+(``Kind.plots``) gives one response figure per entry.
 """
 
 from __future__ import annotations
 
 import os
 import tempfile
+from collections.abc import Callable
 from pathlib import Path
 
 import matplotlib
@@ -17,9 +20,13 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from suspga import iso8608
-from suspga.iri import IriResult
-from suspga.roads import Profile
+from suspga.log.reader import RunRecord
+from suspga.optim.landscape import Landscape
+from suspga.roads import iso8608
+from suspga.roads.iri import IriResult
+from suspga.roads.profile import Profile
+from suspga.vehicles import ALL_UNITS
+from suspga.vehicles.base import Plot
 
 
 def save_figure(fig: plt.Figure, path: Path) -> None:
@@ -89,12 +96,12 @@ def road_figure(profile: Profile, roughness: IriResult, title: str, path: Path) 
 
 
 def landscape_figure(
-    land: object, title: str, path: Path, *, ga_point: np.ndarray | None = None
+    land: Landscape, title: str, path: Path, *, ga_point: np.ndarray | None = None
 ) -> None:
     """Contour of a 2-gene objective with its optimum and, if given, the GA's answer.
 
     Args:
-        land: a :class:`suspga.optim.landscape.Landscape`.
+        land: the landscape.
         title: figure title.
         path: PNG to write.
         ga_point: (2,) the GA's best design.
@@ -127,36 +134,38 @@ def landscape_figure(
     save_figure(fig, path)
 
 
-def population_figure(record: object, path: Path) -> None:
-    """Fig. 5: the initial population and the final optimum in (max|z1''|, mean|z1|) space."""
+def population_figure(record: RunRecord, path: Path) -> None:
+    """Fig. 5: the initial population and the final optimum in the plane of the kind's
+    two population metrics (the quarter car's max|z1''| and mean|z1|)."""
+    x_name, y_name = record.kind.population_axes
     initial = [i for i in record.individuals if i["generation"] == 0 and i["objective"] is not None]
     best = record.best
     fig, ax = plt.subplots(figsize=(7, 5.5), constrained_layout=True)
     ax.scatter(
-        [i["metrics"]["max_abs_body_accel"] for i in initial],
-        [i["metrics"]["mean_abs_body_disp"] for i in initial],
+        [i["metrics"][x_name] for i in initial],
+        [i["metrics"][y_name] for i in initial],
         s=18,
         color="tab:blue",
         label=f"initial population ({len(initial)})",
     )
     if best is not None:
         ax.plot(
-            best["metrics"]["max_abs_body_accel"],
-            best["metrics"]["mean_abs_body_disp"],
+            best["metrics"][x_name],
+            best["metrics"][y_name],
             marker="*",
             ms=18,
             color="tab:red",
             ls="none",
             label="final optimum",
         )
-    ax.set_xlabel("max |z̈1| (m/s²)")
-    ax.set_ylabel("mean |z1| (m)")
+    ax.set_xlabel(f"{x_name} ({ALL_UNITS[x_name]})")
+    ax.set_ylabel(f"{y_name} ({ALL_UNITS[y_name]})")
     ax.set_title(f"{record.scenario_name}: initial population and final optimum")
     ax.legend()
     save_figure(fig, path)
 
 
-def convergence_figure(record: object, path: Path) -> None:
+def convergence_figure(record: RunRecord, path: Path) -> None:
     """Figs. 6-7: standard deviation, best and mean objective per generation."""
     gens = record.generations
     g = [x["generation"] for x in gens]
@@ -172,8 +181,9 @@ def convergence_figure(record: object, path: Path) -> None:
     save_figure(fig, path)
 
 
-def response_figure(record: object, field_name: str, ylabel: str, path: Path) -> None:
-    """Figs. 8-11: a response of the optimum beside the harder and softer designs."""
+def response_figure(record: RunRecord, plot: Plot, path: Path) -> None:
+    """One entry of the kind's plot table: the optimum's signals (Figs. 8-11 for the
+    quarter car, beside the harder and softer designs when the log has them)."""
     fig, ax = plt.subplots(figsize=(9, 5), constrained_layout=True)
     styles = {
         "best": ("tab:red", "optimum"),
@@ -181,25 +191,39 @@ def response_figure(record: object, field_name: str, ylabel: str, path: Path) ->
         "softer": ("tab:green", "softer"),
         "improvement": ("tab:red", "best so far"),
     }
-    for label in ("harder", "softer", "best") if "best" in record.responses else ("improvement",):
+    labels = ("best",) if "best" in record.responses else ("improvement",)
+    if plot.compared:
+        labels = ("harder", "softer", *labels)
+    kind = record.kind
+    line_styles = ("-", "--", ":", "-.")
+    for label in labels:
         series = record.responses.get(label)
         if series is None:
             continue
         color, name = styles[label]
         genes = ", ".join(f"{k}={v:,.0f}" for k, v in _genes_of(record, label).items())
-        ax.plot(series["t"], series[field_name], color=color, lw=1.0, label=f"{name} ({genes})")
+        for signal_name, style in zip(plot.signals, line_styles, strict=False):
+            what = "" if len(plot.signals) == 1 else f"{kind.signal(signal_name).label}, "
+            ax.plot(
+                series["t"],
+                series[signal_name],
+                color=color,
+                ls=style,
+                lw=1.0,
+                label=f"{what}{name} ({genes})",
+            )
     ax.set_xlabel("time (s)")
-    ax.set_ylabel(ylabel)
-    ax.set_title(f"{record.scenario_name}: {ylabel} of the optimum and other designs")
+    ax.set_ylabel(plot.title)
+    ax.set_title(f"{record.scenario_name}: {plot.title}")
     ax.legend(loc="upper right", fontsize=8)
     save_figure(fig, path)
 
 
-def _genes_of(record: object, label: str) -> dict[str, float]:
+def _genes_of(record: RunRecord, label: str) -> dict[str, float]:
     return record.response_genes.get(label, {})
 
 
-def pareto_figure(record: object, units: dict[str, str], path: Path) -> None:
+def pareto_figure(record: RunRecord, units: dict[str, str], path: Path) -> None:
     """The NSGA-II front: every feasible design evaluated, the fronts of the first,
     middle and last generations, and the single-objective (weighted-sum) optimum."""
     final = record.final_front or record.fronts[-1]
@@ -256,7 +280,7 @@ def pareto_figure(record: object, units: dict[str, str], path: Path) -> None:
     save_figure(fig, path)
 
 
-def hypervolume_figure(record: object, path: Path) -> None:
+def hypervolume_figure(record: RunRecord, path: Path) -> None:
     """Hypervolume of each generation's front, to the run's reference point."""
     g = [f["generation"] for f in record.fronts]
     fig, ax = plt.subplots(figsize=(7, 4.5), constrained_layout=True)
@@ -269,26 +293,20 @@ def hypervolume_figure(record: object, path: Path) -> None:
     save_figure(fig, path)
 
 
-HALF_CAR_SIGNALS = (
-    ("heave", "heave z (m)"),
-    ("pitch", "pitch (rad)"),
-    ("seat_acc", "seat acceleration (m/s²)"),
-    ("front_travel", "front travel (m)"),
-    ("rear_travel", "rear travel (m)"),
-)
-
-
-def half_car_response_figure(record: object, path: Path) -> None:
-    """The half car's best design: heave, pitch, seat acceleration and travels."""
-    label = "best" if "best" in record.responses else "improvement"
-    series = record.responses[label]
-    fig, axes = plt.subplots(
-        len(HALF_CAR_SIGNALS), 1, figsize=(9, 10), sharex=True, constrained_layout=True
-    )
-    for ax, (name, ylabel) in zip(axes, HALF_CAR_SIGNALS, strict=True):
-        ax.plot(series["t"], series[name], lw=0.9, color="tab:red")
-        ax.set_ylabel(ylabel, fontsize=9)
-    axes[-1].set_xlabel("time (s)")
-    genes = ", ".join(f"{k}={v:,.0f}" for k, v in _genes_of(record, label).items())
-    axes[0].set_title(f"{record.scenario_name}: responses of {genes}", fontsize=10)
-    save_figure(fig, path)
+def figures(record: RunRecord) -> dict[str, Callable[[Path], None]]:
+    """File name -> drawer of each figure a log supports: NSGA-II's front and
+    hypervolume or the GA's population and convergence, then one figure per entry of
+    the kind's plot table when the log has responses."""
+    kind = record.kind
+    drawers: dict[str, Callable[[Path], None]] = {}
+    if record.fronts:
+        drawers["pareto_front.png"] = lambda p: pareto_figure(record, ALL_UNITS, p)
+        drawers["hypervolume.png"] = lambda p: hypervolume_figure(record, p)
+    else:
+        if kind.population_axes is not None:
+            drawers["fig5_population.png"] = lambda p: population_figure(record, p)
+        drawers["fig6_7_convergence.png"] = lambda p: convergence_figure(record, p)
+    if record.responses:
+        for plot in kind.plots:
+            drawers[f"{plot.key}.png"] = lambda p, plot=plot: response_figure(record, plot, p)
+    return drawers

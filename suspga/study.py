@@ -15,19 +15,19 @@ from pathlib import Path
 
 import numpy as np
 
+from suspga.config.scenario import Scenario
 from suspga.errors import InputError
-from suspga.evaluation import Evaluator
-from suspga.executors import make_executor
-from suspga.logreader import RunRecord
+from suspga.log.reader import RunRecord
+from suspga.log.writer import RunLog
 from suspga.optim.baselines import local_search
 from suspga.optim.driver import GAResult, StopRules, run_ga
 from suspga.optim.ga import GAParams, GAState, GeneticAlgorithm
 from suspga.optim.pareto import FrontStats, ParetoResult, ParetoSpec, Penalised, run_nsga2
 from suspga.optim.problem import CachedObjective, DesignSpace
-from suspga.optim.termination import GenerationStats
-from suspga.responses import Responses
-from suspga.runlog import RunLog, comparison_designs
-from suspga.scenario import Scenario
+from suspga.optim.termination import GenerationStats, StopRule
+from suspga.sim.evaluation import Evaluator
+from suspga.sim.executors import make_executor
+from suspga.vehicles.base import Responses
 
 
 @dataclass(frozen=True)
@@ -59,7 +59,7 @@ def run_study(
     log_path: Path | None = None,
     argv: Sequence[str] = (),
     on_generation: Sequence[Callable[[GenerationStats, GeneticAlgorithm], None]] = (),
-    extra_rules: Sequence[object] = (),
+    extra_rules: Sequence[StopRule] = (),
     resume_from: RunRecord | None = None,
     executor: str = "local",
 ) -> StudyResult:
@@ -221,10 +221,11 @@ def _responses_of(evaluator: Evaluator, design: dict[str, float]) -> Responses:
 
 def _log_final(log: RunLog, evaluator: Evaluator, space: DesignSpace, result: GAResult) -> None:
     best = space.design(result.best)
-    others = comparison_designs(best, space.design(space.low), space.design(space.high))
+    kind = evaluator.scenario.kind
+    others = kind.comparison_designs(best, space.design(space.low), space.design(space.high))
     generation = result.history[-1].generation
     runs = {"best": _responses_of(evaluator, best)}
-    if others["harder"] != best:  # the report's harder design exists for ks, cs genes
+    if others:
         comparison = evaluator.responses([others["harder"], others["softer"]])
         runs |= {"harder": comparison.row(0), "softer": comparison.row(1)}
     designs = {"best": best, **others}
@@ -239,6 +240,7 @@ def _log_final(log: RunLog, evaluator: Evaluator, space: DesignSpace, result: GA
             road=evaluator.road,
         )
     log.replay(runs["best"], 0, evaluator.road, evaluator.scenario.parameters(best))
+    log.attach_best(best)
 
 
 @dataclass(frozen=True)
@@ -318,6 +320,7 @@ def run_pareto_study(
                     road=evaluator.road,
                 )
                 log.replay(responses, 0, evaluator.road, scen.parameters(best))
+                log.attach_best(best)
     return ParetoStudyResult(result, front, weighted, log_path)
 
 

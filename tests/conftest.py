@@ -13,7 +13,9 @@ import numpy as np
 import pytest
 import yaml
 
-from suspga import scenario
+from suspga import config
+from suspga.config.scenario import Scenario
+from suspga.ride.objectives import objective
 
 ROOT = Path(__file__).resolve().parent.parent
 DATA = Path(__file__).resolve().parent / "data"
@@ -69,22 +71,74 @@ def write_scenario(folder: Path, data: dict, name: str = "scenario.yaml") -> Pat
     return path
 
 
-@pytest.fixture
-def sine_scenario() -> scenario.Scenario:
-    return scenario.from_mapping(sine_mapping())
+HALF = {
+    "name": "test-half",
+    "vehicle": {"model": "half_car", "seat_position": 0.4},
+    "road": {
+        "kind": "sine",
+        "wavelength": 20.0,
+        "amplitude": 0.01,  # m; at 0.02 m the rigid-body pitch geometry is 0.46 % off the
+        # small-angle reference in peak pitch acceleration at any dt (0.16 % at 0.002 m)
+        "length": 160.0,
+        "start": "one_minus_cos",
+    },
+    "speed": 20.0,
+    "simulation": {"timestep": 0.0005},
+    "design": {
+        "ks_f": [15000, 80000],
+        "cs_f": [1000, 8000],
+        "ks_r": [15000, 80000],
+        "cs_r": [1000, 8000],
+    },
+}
+
+
+def half_mapping(**sections: object) -> dict:
+    """A deep copy of the half-car sine scenario with whole sections replaced."""
+    data = copy.deepcopy(HALF)
+    data.update(sections)
+    return data
 
 
 @pytest.fixture
-def rough_scenario(tmp_path: Path) -> scenario.Scenario:
+def sine_scenario() -> Scenario:
+    return config.from_mapping(sine_mapping())
+
+
+@pytest.fixture
+def rough_scenario(tmp_path: Path) -> Scenario:
     """The measured Sorel profile (0.25 m spacing, 544 m) at 24.4 m/s."""
     data = sine_mapping(road={"kind": "file", "path": str(SOREL)})
-    return scenario.load(write_scenario(tmp_path, data))
+    return config.load(write_scenario(tmp_path, data))
+
+
+def exact_metrics(scen: Scenario, designs: list[dict]) -> dict[str, np.ndarray]:
+    """The kind's metrics and the objective of designs from its exact linear reference."""
+    params = [scen.parameters(d) for d in designs]
+    kind = scen.kind
+    metrics = kind.ride_metrics(
+        kind.exact(params, scen.road_input), params, body_freq=scen.body_freq
+    )
+    metrics["objective"] = objective(metrics, scen.objective)
+    return metrics
+
+
+def worst_against_exact(scen: Scenario, designs: list[dict]) -> dict[str, float]:
+    """Per metric (and the objective), the largest relative error of MuJoCo's value
+    against the exact linear reference over ``designs``."""
+    from suspga.sim.evaluation import Evaluator
+
+    with Evaluator(scen) as ev:
+        sim = ev.evaluate(designs)
+    assert sim.failure == (None,) * len(designs)
+    exact = exact_metrics(scen, designs)
+    return {k: float(np.max(np.abs(sim.metrics[k] / exact[k] - 1.0))) for k in exact}
 
 
 def logged_generations(log: Path) -> int:
     """Completed generations in a run log that may still be written (0 until readable)."""
     from suspga.errors import InputError
-    from suspga.logreader import read_log
+    from suspga.log.reader import read_log
 
     if not log.exists():
         return 0
@@ -147,7 +201,7 @@ def assert_layout_fits(log: Path, layout_file: Path, extra: list[str] = ()) -> d
     """Every message path of a layout (``suspga layout [--for LOG]``) is in ``log``."""
     import json
 
-    from suspga.logreader import read_log
+    from suspga.log.reader import read_log
 
     assert run_cli(["layout", "--out", str(layout_file), *extra])[0] == 0
     layout = json.loads(layout_file.read_text())
@@ -158,12 +212,12 @@ def assert_layout_fits(log: Path, layout_file: Path, extra: list[str] = ()) -> d
         **{f"/suspga/response/{k}": set(v) for k, v in record.responses.items()},
     }
     paths = []
-    for panel_id, config in layout["configById"].items():
-        for item in config.get("paths", []):
+    for panel_id, panel in layout["configById"].items():
+        for item in panel.get("paths", []):
             paths.append(item["value"])
-        if "xAxisPath" in config:
-            paths.append(config["xAxisPath"]["value"])
-        for topic in config.get("topics", {}):
+        if "xAxisPath" in panel:
+            paths.append(panel["xAxisPath"]["value"])
+        for topic in panel.get("topics", {}):
             assert topic in record.counts, (panel_id, topic)
     assert paths
     for p in paths:

@@ -25,7 +25,7 @@
 
   The CG sits at wheel-centre height, so the wheels' weight exerts no pitch moment as
   the body pitches: the textbook pitch-plane model, which the exact linear reference
-  in suspga.half_car solves. To extend: add bodies under the chassis (an engine on
+  in suspga.vehicles.half_car solves. To extend: add bodies under the chassis (an engine on
   its mounts, a seat on a cushion) and sensors; keep the names above.
 -->
 <mujoco model="half_car">

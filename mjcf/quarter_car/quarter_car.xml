@@ -14,7 +14,8 @@
 <mujoco model="quarter_car">
   <compiler angle="radian" autolimits="true"/>
 
-  <!-- nothing here collides or is constrained: skipping those stages saves ~17% per step -->
+  <!-- nothing here collides or is constrained: those stages are skipped (cheaper steps,
+       docs/performance.md) -->
   <option timestep="0.001" integrator="implicitfast">
     <flag contact="disable" constraint="disable" equality="disable" frictionloss="disable"
           limit="disable" warmstart="disable" midphase="disable" filterparent="disable"

@@ -15,6 +15,7 @@ from suspga.optim.termination import (
     GenerationStats,
     MaxGenerations,
     Stalled,
+    StopRule,
     first_reason,
     population_stats,
 )
@@ -34,8 +35,8 @@ class StopRules:
     stall_generations: int = 10
     stall_rtol: float = 1e-5
 
-    def rules(self, max_generations: int) -> list[object]:
-        rules: list[object] = [MaxGenerations(max_generations)]
+    def rules(self, max_generations: int) -> list[StopRule]:
+        rules: list[StopRule] = [MaxGenerations(max_generations)]
         if self.converge_rtol > 0:
             rules.append(Converged(self.converge_rtol))
         if self.stall_generations > 0:
@@ -81,7 +82,7 @@ def run_ga(
     rng: np.random.Generator,
     *,
     stop: StopRules = StopRules(),
-    extra_rules: Sequence[object] = (),
+    extra_rules: Sequence[StopRule] = (),
     on_generation: Sequence[Callable[[GenerationStats, GeneticAlgorithm], None]] = (),
     clock: Callable[[], float] = time.perf_counter,
     resume: tuple[GAState, Sequence[GenerationStats]] | None = None,

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 
@@ -88,19 +89,15 @@ class Stalled:
         return None
 
 
-@dataclass(frozen=True)
-class Target:
-    """Stop once the best is within rtol of a known optimum (benchmarks)."""
-
-    optimum: float
-    rtol: float = 0.005
+class StopRule(Protocol):
+    """A stopping rule: asked after every generation."""
 
     def check(self, history: Sequence[GenerationStats]) -> str | None:
-        best = history[-1].best
-        return "target" if best - self.optimum <= self.rtol * abs(self.optimum) else None
+        """A reason to stop, or None to go on."""
+        ...
 
 
-def first_reason(rules: Sequence[object], history: Sequence[GenerationStats]) -> str | None:
+def first_reason(rules: Sequence[StopRule], history: Sequence[GenerationStats]) -> str | None:
     """The first rule that says stop, in order."""
     for rule in rules:
         reason = rule.check(history)

@@ -1,0 +1,572 @@
+"""The commands: each reads its input (checked first, at the edge), runs the
+computation and emits its result through :func:`~suspga.cli.output.emit` (one JSON
+object, or tables). Bad input ends with one line on stderr and exit status 2,
+before anything is written.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import os
+from pathlib import Path
+from typing import IO
+
+import numpy as np
+
+from suspga import config, report
+from suspga.cli import output
+from suspga.cli.output import emit
+from suspga.cli.signals import stop_status, supervised
+from suspga.config.scenario import Scenario
+from suspga.errors import InputError
+from suspga.log import layout as foxglove_layout
+from suspga.log import writer as runlog
+from suspga.log.reader import RunRecord, read_log
+from suspga.optim.driver import GAResult, StopRules
+from suspga.optim.ga import GAParams
+from suspga.optim.landscape import landscape
+from suspga.optim.pareto import ParetoResult
+from suspga.optim.problem import CachedObjective, DesignSpace
+from suspga.roads import files as road_files
+from suspga.roads import iri
+from suspga.roads.profile import Profile, as_profile
+from suspga.sim.evaluation import Evaluator
+from suspga.study import run_pareto_study, run_study
+from suspga.vehicles import KINDS
+
+
+def _check_output(path: Path, flag: str) -> None:
+    """Refuses an output path before any work is done."""
+    parent = path.resolve().parent
+    if not parent.is_dir():
+        raise InputError(f"folder {parent} does not exist", file=flag)
+    if not os.access(parent, os.W_OK):
+        raise InputError(f"folder {parent} is not writable", file=flag)
+    if path.is_dir():
+        raise InputError(f"{path} is a folder", file=flag)
+
+
+def _iri_payload(result: iri.IriResult) -> dict:
+    return {
+        "iri_m_per_km": result.iri_m_per_km,
+        "iri_in_per_mi": result.iri_in_per_mi,
+        "segments": [
+            {"start": s.start_m, "end": s.end_m, "iri_m_per_km": s.iri_m_per_km}
+            for s in result.segments
+        ],
+    }
+
+
+def _roughness(profile: Profile, source: str, segment_m: float) -> iri.IriResult:
+    try:
+        return iri.iri(iri.resample(profile), segment_m=segment_m)
+    except ValueError as exc:
+        raise InputError(str(exc), file=source) from None
+
+
+def cmd_iri(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
+    path = Path(args.file)
+    profile = road_files.read_road_file(
+        path,
+        fmt=args.format,
+        distance_units=args.units,
+        elevation_units=args.units,
+        channel=args.channel,
+    )
+    result = _roughness(profile, str(path), args.segment)
+
+    def table(out: IO[str]) -> None:
+        out.write(f"{path}: {len(profile.distance_m)} samples over {profile.length_m:.2f} m\n")
+        out.write(f"IRI {result.iri_m_per_km:.3f} m/km  ({result.iri_in_per_mi:.1f} in/mi)\n\n")
+        out.write(f"{'start (m)':>10} {'end (m)':>10} {'IRI (m/km)':>11}\n")
+        for s in result.segments:
+            out.write(f"{s.start_m:10.2f} {s.end_m:10.2f} {s.iri_m_per_km:11.3f}\n")
+
+    emit(out, _iri_payload(result), as_json=args.json, table=table)
+    return 0
+
+
+def cmd_road(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
+    if args.plot is not None:
+        _check_output(args.plot, "--plot")
+    scen = config.load(args.scenario)
+    profile = iri.resample(as_profile(scen.road))
+    result = _roughness(profile, scen.source, 100.0)
+    elevation = profile.elevation_m - np.mean(profile.elevation_m)
+    info = {
+        "scenario": scen.name,
+        "source": getattr(scen.road, "source", "")
+        or f"sine, wavelength {scen.road.wavelength_m:g} m",
+        "length_m": profile.length_m,
+        "spacing_m": profile.spacing_m,
+        "samples": len(profile.distance_m),
+        "rms_elevation_m": float(np.sqrt(np.mean(elevation**2))),
+        "speed_mps": scen.speed_mps,
+        "duration_s": (scen.nstep - 1) * scen.simulation.timestep_s,
+        **_iri_payload(result),
+    }
+    if args.plot is not None:
+        report.road_figure(profile, result, scen.name, args.plot)
+
+    def table(out: IO[str]) -> None:
+        out.write(f"scenario   {scen.name}  ({scen.source})\n")
+        out.write(f"road       {info['source']}\n")
+        out.write(
+            f"length     {info['length_m']:.2f} m, {info['samples']} samples at "
+            f"{info['spacing_m']:.4g} m\n"
+        )
+        out.write(f"rms elev.  {1000 * info['rms_elevation_m']:.2f} mm\n")
+        out.write(f"IRI        {result.iri_m_per_km:.3f} m/km ({result.iri_in_per_mi:.1f} in/mi)\n")
+        out.write(f"run        {info['duration_s']:.3f} s at {scen.speed_mps:g} m/s\n")
+        if args.plot is not None:
+            out.write(f"figure     {args.plot}\n")
+
+    emit(out, info, as_json=args.json, table=table)
+    return 0
+
+
+def cmd_simulate(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
+    scen = config.load(args.scenario)
+    design = config.parse_design(scen, args.design)
+    with Evaluator(scen, threads=args.threads) as evaluator:
+        result = evaluator.evaluate([design])
+    metrics = result.row(0)
+    payload = {"design": design, "metrics": output.json_numbers(metrics)}
+    if result.failure[0]:
+        payload["failure"] = result.failure[0]
+
+    def table(out: IO[str]) -> None:
+        _scenario_header(out, scen)
+        output.design_table(out, design)
+        if result.failure[0]:
+            out.write(f"FAILED: {result.failure[0]}\n")
+        output.metrics_table(out, metrics)
+
+    emit(out, payload, as_json=args.json, table=table)
+    return 0
+
+
+def _scenario_header(out: IO[str], scen: Scenario) -> None:
+    out.write(f"scenario  {scen.name}  ({scen.source})\n")
+    out.write(
+        f"road      {(scen.nstep - 1) * scen.simulation.timestep_s:.3f} s at "
+        f"{scen.speed_mps:g} m/s, dt {scen.simulation.timestep_s:g} s, "
+        f"{scen.simulation.integrator}"
+        + (f", tyre envelope {scen.road_envelope_m:g} m" if scen.road_envelope_m else "")
+        + "\n"
+    )
+
+
+def _ga_settings(args: argparse.Namespace, scen: Scenario) -> tuple[GAParams, int]:
+    """The scenario's GA settings with the command-line overrides."""
+    spec = scen.ga
+    overrides = {
+        k: v
+        for k, v in (("population", args.population), ("generations", args.generations))
+        if v is not None
+    }
+    if "population" in overrides and spec.params.elite >= overrides["population"]:
+        raise InputError(f"must exceed ga.elite ({spec.params.elite})", file="--population")
+    config.free_genes(scen)
+    seed = spec.seed if args.seed is None else args.seed
+    return dataclasses.replace(spec.params, **overrides), seed
+
+
+def _resume_settings(
+    args: argparse.Namespace,
+) -> tuple[Scenario, GAParams, StopRules, int, RunRecord]:
+    """Scenario, GA settings and seed of the run a log records, for ``--resume``."""
+    source = str(args.resume)
+    if args.scenario or args.population or args.generations or args.seed is not None:
+        raise InputError(
+            "takes no scenario, --seed, --population or --generations: the log holds them",
+            file="--resume",
+        )
+    record = read_log(args.resume)
+    try:
+        settings = json.loads(record.metadata["settings"])
+        if "nsga2" in settings:
+            raise InputError(
+                "only GA runs resume; an NSGA-II run is rerun (same seed, same front)",
+                file=source,
+            )
+        params = GAParams(**settings["ga"])
+        stop = StopRules(**settings["stop"])
+        seed = int(record.metadata["seed"])
+        scen_path = Path(record.metadata["scenario_file"])
+    except (KeyError, TypeError, ValueError) as exc:
+        raise InputError(f"the log's settings are unreadable ({exc})", file=source) from None
+    scen = config.load(scen_path)
+    if scen.name != record.scenario_name:
+        raise InputError(f"{scen_path} is no longer the scenario the log ran", file=source)
+    return scen, params, stop, seed, record
+
+
+def cmd_optimize(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
+    record = None
+    if args.resume is not None:
+        scen, params, stop, seed, record = _resume_settings(args)
+    else:
+        scen = config.load(args.scenario or config.default_scenario_path())
+        if scen.algorithm == "nsga2":
+            return _optimize_pareto(args, scen, out, err)
+        params, seed = _ga_settings(args, scen)
+        stop = scen.ga.stop
+    log_path = _log_path(args, scen, seed)
+    progress = None if args.quiet else output.Progress(err, params.generations)
+    with supervised(progress, log_path, err) as run:
+        study = run_study(
+            scen,
+            params,
+            seed,
+            stop=stop,
+            threads=args.threads,
+            log_path=log_path,
+            argv=["suspga", *(args.argv or [])],
+            on_generation=[progress] if progress else [],
+            extra_rules=[run.stop],
+            resume_from=record,
+            executor=args.executor,
+        )
+    if run.interrupted:
+        return 130
+    result = study.result
+    status = stop_status(result.stop_reason, result.history[-1].generation, log_path, err)
+    generations = result.history[-1].generation
+    payload = {
+        "best": study.design,
+        "objective": result.objective,
+        "metrics": output.json_numbers(study.metrics),
+        **_run_counts(result, generations, seed, log_path),
+        "mode": params.mode,
+    }
+
+    def table(out: IO[str]) -> None:
+        _scenario_header(out, scen)
+        out.write(
+            f"GA        mode {params.mode}, population {params.population}, seed {seed}: "
+            f"stopped ({result.stop_reason}) after {generations} generations, "
+            f"{result.evaluations} evaluations, {result.simulations} simulations, "
+            f"{result.wall_s:.1f} s\n"
+        )
+        if log_path is not None:
+            out.write(f"log       {log_path}\n")
+        out.write("\nbest design\n")
+        output.design_table(out, study.design)
+        if study.failure:
+            out.write(f"FAILED: {study.failure}\n")
+        output.metrics_table(out, study.metrics)
+
+    emit(out, payload, as_json=args.json, table=table)
+    return status
+
+
+def _run_counts(
+    result: GAResult | ParetoResult, generations: int, seed: int, log_path: Path | None
+) -> dict:
+    """What an optimisation's JSON reports of any run (GA or NSGA-II)."""
+    return {
+        "generations": generations,
+        "evaluations": result.evaluations,
+        "simulations": result.simulations,
+        "wall_s": result.wall_s,
+        "stop_reason": result.stop_reason,
+        "seed": seed,
+        "log": None if log_path is None else str(log_path),
+    }
+
+
+def _log_path(args: argparse.Namespace, scen: Scenario, seed: int) -> Path | None:
+    """The log file this run writes (checked writable and new), or None for --no-log."""
+    if args.no_log:
+        return None
+    default = (
+        args.resume.with_name(args.resume.stem + "-resumed.mcap")
+        if args.resume is not None
+        else runlog.default_log_path(scen, seed)
+    )
+    log_path = args.log or default
+    if args.log is None:
+        log_path.parent.mkdir(exist_ok=True)
+    if log_path.exists():
+        raise InputError(f"{log_path} exists; choose another --log", file="--log")
+    runlog.check_writable(log_path)
+    return log_path
+
+
+def _optimize_pareto(args: argparse.Namespace, scen: Scenario, out: IO[str], err: IO[str]) -> int:
+    """``suspga optimize`` of an ``algorithm: nsga2`` scenario: a Pareto front."""
+    config.free_genes(scen)
+    spec = dataclasses.replace(
+        scen.pareto,
+        **{
+            k: v
+            for k, v in (
+                ("population", args.population),
+                ("generations", args.generations),
+                ("seed", args.seed),
+            )
+            if v is not None
+        },
+    )
+    if spec.population < 4:
+        raise InputError("NSGA-II needs a population of at least 4", file="--population")
+    log_path = _log_path(args, scen, spec.seed)
+    progress = None if args.quiet else output.Progress(err, spec.generations)
+    with supervised(progress, log_path, err) as run:
+        study = run_pareto_study(
+            scen,
+            spec,
+            threads=args.threads,
+            log_path=log_path,
+            argv=["suspga", *(args.argv or [])],
+            on_generation=[lambda entry: progress(entry.stats)] if progress else [],
+            stop_requested=lambda: run.stop.reason,
+            executor=args.executor,
+        )
+    if run.interrupted:
+        return 130
+    result = study.result
+    status = stop_status(result.stop_reason, result.history[-1].stats.generation, log_path, err)
+    generations = result.history[-1].stats.generation
+    payload = {
+        "front": study.front,
+        "hypervolume": result.hypervolume,
+        "reference": [float(v) for v in result.reference],
+        **_run_counts(result, generations, spec.seed, log_path),
+        "weighted_optimum": study.weighted,
+    }
+
+    def table(out: IO[str]) -> None:
+        _scenario_header(out, scen)
+        out.write(
+            f"NSGA-II   population {spec.population}, seed {spec.seed}: stopped "
+            f"({result.stop_reason}) after {generations} generations, {result.evaluations} "
+            f"evaluations, {result.simulations} simulations, {result.wall_s:.1f} s\n"
+            f"front     {len(study.front)} designs, hypervolume {result.hypervolume:.6g} "
+            f"(reference {', '.join(f'{v:.4g}' for v in result.reference)})\n"
+        )
+        if log_path is not None:
+            out.write(f"log       {log_path}\n")
+        output.front_table(out, study.front, study.weighted)
+
+    emit(out, payload, as_json=args.json, table=table)
+    return status
+
+
+def cmd_landscape(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
+    if args.plot is not None:
+        _check_output(args.plot, "--plot")
+    scen = config.load(args.scenario)
+    if len(scen.genes) != 2:
+        raise InputError(
+            f"a landscape needs exactly two free genes, found {len(scen.genes)}",
+            file=scen.source,
+            key="design",
+        )
+    params, seed = _ga_settings(args, scen)
+    with Evaluator(scen, threads=args.threads) as evaluator:
+        space = DesignSpace.from_genes(scen.genes)
+        truth_problem = CachedObjective(evaluator.evaluate, space)
+        land = landscape(truth_problem, grid=args.grid)
+    ga = None
+    if not args.no_ga:
+        progress = None if args.quiet else output.Progress(err, params.generations)
+        ga = run_study(
+            scen,
+            params,
+            seed,
+            stop=scen.ga.stop,
+            threads=args.threads,
+            on_generation=[progress] if progress else [],
+        ).result
+        if progress:
+            progress.close()
+    if args.plot is not None:
+        report.landscape_figure(
+            land, f"{scen.name}: objective", args.plot, ga_point=None if ga is None else ga.best
+        )
+    f_star = land.optimum_objective
+    payload = {
+        "genes": list(land.names),
+        "grid": args.grid,
+        "grid_best": {
+            "design": space.design(land.grid_best),
+            "objective": land.grid_best_objective,
+        },
+        "optimum": {"design": space.design(land.optimum), "objective": f_star},
+        "evaluations": truth_problem.evaluations,
+        "simulations": truth_problem.simulations,
+    }
+    if ga is not None:
+        payload["ga"] = {
+            "best": space.design(ga.best),
+            "objective": ga.objective,
+            "gap": (ga.objective - f_star) / abs(f_star),
+            "simulations": ga.simulations,
+            "seed": seed,
+        }
+
+    def table(out: IO[str]) -> None:
+        _scenario_header(out, scen)
+        out.write(
+            f"grid      {args.grid} x {args.grid} = {args.grid**2} designs, "
+            f"{truth_problem.simulations} simulations with the polish\n\n"
+        )
+        out.write(f"{'':<12}" + "".join(f"{n:>14}" for n in land.names) + f"{'objective':>14}\n")
+        rows = [
+            ("grid best", land.grid_best, land.grid_best_objective),
+            ("optimum", land.optimum, f_star),
+        ]
+        if ga is not None:
+            rows.append(("GA", ga.best, ga.objective))
+        for label, x, f in rows:
+            out.write(f"{label:<12}" + "".join(f"{v:>14,.1f}" for v in x) + f"{f:>14.6g}\n")
+        if ga is not None:
+            out.write(
+                f"\nGA gap to the optimum: {100 * payload['ga']['gap']:.3f} % "
+                f"({ga.simulations} simulations, seed {seed})\n"
+            )
+        if args.plot is not None:
+            out.write(f"figure    {args.plot}\n")
+
+    emit(out, payload, as_json=args.json, table=table)
+    return 0
+
+
+def _summary(record: RunRecord) -> dict:
+    best = record.best
+    last = record.generations[-1] if record.generations else None
+    return {
+        "scenario": record.scenario_name,
+        "kind": record.kind.name,
+        "seed": record.metadata.get("seed"),
+        "complete": record.complete,
+        "generations": None if last is None else last["generation"],
+        "evaluations": None if last is None else last["evaluations"],
+        "simulations": None if last is None else last["simulations"],
+        "best": None if best is None else best["genes"],
+        "objective": None if best is None else best["objective"],
+        "metrics": None if best is None else best["metrics"],
+        **_front_summary(record),
+    }
+
+
+def _front_summary(record: RunRecord) -> dict:
+    """An NSGA-II log's final front and its hypervolume (nothing for a GA log)."""
+    if not record.fronts:
+        return {}
+    final = record.final_front or record.fronts[-1]
+    return {
+        "front": [{"design": p["genes"], "objectives": p["objectives"]} for p in final["points"]],
+        "hypervolume": final["hypervolume"],
+        "hypervolume_per_generation": [f["hypervolume"] for f in record.fronts],
+        "weighted_optimum": final.get("weighted_optimum"),
+    }
+
+
+def cmd_report(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
+    record = read_log(args.log)
+    if not record.generations:
+        raise InputError("the log holds no complete generation", file=str(args.log))
+    folder = args.out or args.log.with_name(args.log.stem + "-report")
+    folder.mkdir(parents=True, exist_ok=True)
+    _check_output(folder / "x.png", "--out")
+    written = []
+    for name, draw in report.figures(record).items():
+        draw(folder / name)
+        written.append(str(folder / name))
+    summary = {**_summary(record), "figures": written}
+
+    def table(out: IO[str]) -> None:
+        state = (
+            "complete" if record.complete else "cut short (read to its last complete generation)"
+        )
+        out.write(f"log       {args.log} ({state})\n")
+        out.write(
+            f"scenario  {summary['scenario']} ({summary['kind']}), seed {summary['seed']}: "
+            f"{summary['generations']} generations, {summary['evaluations']} evaluations, "
+            f"{summary['simulations']} simulations\n"
+        )
+        if "front" in summary:
+            out.write(f"hypervolume {summary['hypervolume']:.6g}\n")
+            output.front_table(out, summary["front"], summary["weighted_optimum"])
+        else:
+            out.write("\nbest design\n")
+            output.design_table(out, summary["best"])
+            output.metrics_table(
+                out,
+                {k: (v if v is not None else float("nan")) for k, v in summary["metrics"].items()},
+            )
+        out.write("\nfigures\n" + "".join(f"  {w}\n" for w in written))
+
+    emit(out, summary, as_json=args.json, table=table)
+    return 0
+
+
+def cmd_inspect(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
+    record = read_log(args.log)
+    start, end = record.time_span_ns
+    info = {
+        "log": str(args.log),
+        "scenario": record.scenario_name,
+        "complete": record.complete,
+        "schema_version": record.schema_version,
+        "topics": {
+            t: {"messages": n, "schema": record.schemas.get(t, "")}
+            for t, n in sorted(record.counts.items())
+        },
+        "attachments": sorted(record.attachments),
+        "time_span_s": (end - start) / 1e9,
+        "metadata": record.metadata,
+        **{k: v for k, v in _summary(record).items() if k != "scenario"},
+    }
+
+    def table(out: IO[str]) -> None:
+        out.write(f"log        {args.log} ({'complete' if record.complete else 'cut short'})\n")
+        out.write(
+            f"scenario   {record.scenario_name} ({info['kind']}), seed {info['seed']}; "
+            f"log schema {info['schema_version']}\n"
+        )
+        out.write(f"time span  {info['time_span_s']:.3f} s\n")
+        out.write(f"attached   {', '.join(info['attachments'])}\n\n")
+        out.write(f"{'topic':<32} {'messages':>9}  schema\n")
+        for topic, t in info["topics"].items():
+            out.write(f"{topic:<32} {t['messages']:>9}  {t['schema']}\n")
+        if info["best"]:
+            out.write(
+                f"\nbest after {info['generations']} generations: "
+                + ", ".join(f"{k}={v:,.1f}" for k, v in info["best"].items())
+                + f", objective {info['objective']:.6g}\n"
+            )
+
+    emit(out, info, as_json=args.json, table=table)
+    return 0
+
+
+def cmd_layout(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
+    _check_output(args.out, "--out")
+    kind, algorithm = KINDS["quarter_car"], "ga"
+    if args.for_log is not None:
+        record = read_log(args.for_log)
+        kind, algorithm = record.kind, ("nsga2" if record.fronts else "ga")
+    text = json.dumps(foxglove_layout.build_layout(kind, algorithm), indent=1) + "\n"
+    tmp = args.out.with_name(f".{args.out.name}.tmp")
+    tmp.write_text(text)
+    os.replace(tmp, args.out)
+    out.write(f"wrote {args.out}: in Foxglove, Layouts > Import from file, then open a log\n")
+    return 0
+
+
+COMMANDS = {
+    "simulate": cmd_simulate,
+    "optimize": cmd_optimize,
+    "landscape": cmd_landscape,
+    "report": cmd_report,
+    "inspect": cmd_inspect,
+    "layout": cmd_layout,
+    "iri": cmd_iri,
+    "road": cmd_road,
+}

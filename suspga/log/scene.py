@@ -1,0 +1,144 @@
+"""The 3D replay in Foxglove: a kind's :class:`~suspga.vehicles.base.Rig` as
+``foxglove.FrameTransforms`` and ``foxglove.SceneUpdate`` messages.
+
+The kind says what moves where (boxes, wheels, springs, in the world frame); this
+module only draws: the road as a line, wheels as cylinders, bodies as boxes locked
+to their frames, springs as zig-zag lines.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from foxglove import messages as fm
+
+from suspga.roads.profile import RoadInput
+from suspga.vehicles.base import WHEEL_RADIUS_M, Box, Rig
+
+NS = 1_000_000_000
+REPLAY_RATE_HZ = 50.0  # 3D replay frames
+_IDENTITY = fm.Quaternion(x=0.0, y=0.0, z=0.0, w=1.0)
+_ORIGIN = fm.Pose(position=fm.Vector3(x=0.0, y=0.0, z=0.0), orientation=_IDENTITY)
+
+
+def frames(rig: Rig, road: RoadInput, start_ns: int):
+    """The replay at ``REPLAY_RATE_HZ``: first the static scene (road, wheels, bodies),
+    then per frame its log time (ns), transforms and spring entities.
+
+    Yields:
+        ("scene", log_time_ns, SceneUpdate) and ("tf", log_time_ns, FrameTransforms).
+    """
+    boxes = [_box_entity(b) for b in rig.boxes]
+    yield "scene", start_ns, fm.SceneUpdate(entities=[_road_entity(road)])
+    yield (
+        "scene",
+        start_ns,
+        fm.SceneUpdate(entities=[*(_wheel_entity(name) for name, _, _ in rig.wheels), *boxes]),
+    )
+    step = max(1, round(1.0 / (REPLAY_RATE_HZ * road.timestep_s)))
+    for k in range(0, road.nstep, step):
+        t_ns = start_ns + round(float(road.time_s[k]) * NS)
+        transforms = [
+            _transform(b.frame, float(b.x[k]), float(b.z[k]), float(b.pitch[k])) for b in rig.boxes
+        ]
+        transforms += [_transform(name, float(x[k]), float(z[k]), 0.0) for name, x, z in rig.wheels]
+        yield "tf", t_ns, fm.FrameTransforms(transforms=transforms)
+        coils = [
+            _line_entity(
+                f"spring_{i}",
+                _coil(float(s.x[k]), float(s.low[k]), float(s.high[k])),
+                (0.85, 0.6, 0.2),
+                0.06,
+            )
+            for i, s in enumerate(rig.springs)
+        ]
+        yield "scene", t_ns, fm.SceneUpdate(entities=coils)
+
+
+def _transform(frame: str, x: float, z: float, pitch: float) -> fm.FrameTransform:
+    """A frame at (x, 0, z) in the world, rotated by ``pitch`` about y (rad)."""
+    return fm.FrameTransform(
+        parent_frame_id="world",
+        child_frame_id=frame,
+        translation=fm.Vector3(x=x, y=0.0, z=z),
+        rotation=fm.Quaternion(
+            x=0.0, y=float(np.sin(pitch / 2)), z=0.0, w=float(np.cos(pitch / 2))
+        ),
+    )
+
+
+def _line_entity(
+    name: str, points: list[fm.Point3], rgb: tuple[float, float, float], thickness: float
+) -> fm.SceneEntity:
+    return fm.SceneEntity(
+        frame_id="world",
+        id=name,
+        lines=[
+            fm.LinePrimitive(
+                type=fm.LinePrimitiveLineType.LineStrip,
+                pose=_ORIGIN,
+                thickness=thickness,
+                scale_invariant=False,
+                points=points,
+                color=fm.Color(r=rgb[0], g=rgb[1], b=rgb[2], a=1.0),
+            )
+        ],
+    )
+
+
+def _road_entity(road: RoadInput) -> fm.SceneEntity:
+    """The road surface under the front wheel's path (at most about 4,000 points)."""
+    x = road.distance_m[:: max(1, len(road.distance_m) // 4000)]
+    z = np.interp(x, road.distance_m, road.elevation_m)
+    points = [fm.Point3(x=float(a), y=0.0, z=float(b)) for a, b in zip(x, z, strict=True)]
+    return _line_entity("road", points, (0.3, 0.3, 0.3), 0.05)
+
+
+def _wheel_entity(frame: str) -> fm.SceneEntity:
+    return fm.SceneEntity(
+        frame_id=frame,
+        id=frame,
+        frame_locked=True,
+        cylinders=[
+            fm.CylinderPrimitive(
+                pose=fm.Pose(
+                    position=fm.Vector3(x=0.0, y=0.0, z=0.0),
+                    orientation=fm.Quaternion(x=0.7071068, y=0.0, z=0.0, w=0.7071068),
+                ),
+                size=fm.Vector3(x=2 * WHEEL_RADIUS_M, y=2 * WHEEL_RADIUS_M, z=0.2),
+                bottom_scale=1.0,
+                top_scale=1.0,
+                color=fm.Color(r=0.1, g=0.1, b=0.1, a=1.0),
+            )
+        ],
+    )
+
+
+def _box_entity(box: Box) -> fm.SceneEntity:
+    """A box whose underside is ``box.bottom`` m above its frame."""
+    length, width, height = box.size
+    return fm.SceneEntity(
+        frame_id=box.frame,
+        id=box.frame,
+        frame_locked=True,
+        cubes=[
+            fm.CubePrimitive(
+                pose=fm.Pose(
+                    position=fm.Vector3(x=0.0, y=0.0, z=box.bottom + height / 2),
+                    orientation=_IDENTITY,
+                ),
+                size=fm.Vector3(x=length, y=width, z=height),
+                color=fm.Color(r=box.rgb[0], g=box.rgb[1], b=box.rgb[2], a=1.0),
+            )
+        ],
+    )
+
+
+def _coil(x: float, z_low: float, z_high: float, turns: int = 6) -> list[fm.Point3]:
+    """A zig-zag spring between two heights at distance x (world frame)."""
+    z = np.linspace(z_low, z_high, 2 * turns + 1)
+    offset = (
+        0.12
+        * np.where(np.arange(z.size) % 2 == 0, 0.0, 1.0)
+        * np.where(np.arange(z.size) % 4 == 1, 1.0, -1.0)
+    )
+    return [fm.Point3(x=x + float(o), y=0.0, z=float(h)) for o, h in zip(offset, z, strict=True)]

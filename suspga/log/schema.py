@@ -1,0 +1,115 @@
+"""What a run log holds: its topics, their JSON schemas and the log's version.
+
+Version 2 (this one) records the vehicle kind and this version in the ``suspga``
+metadata record, and shapes the response schema after the kind's signal table
+(``Kind.signals``). Version 1 logs (no ``schema_version``) are still read.
+"""
+
+from __future__ import annotations
+
+from suspga.vehicles.base import Kind
+
+SCHEMA_VERSION = 2
+METADATA = "suspga"  # the metadata record's name
+
+_NUMBER = {"type": "number"}
+_GENES = {"type": "object", "additionalProperties": {"type": "number"}}
+SCHEMAS: dict[str, dict] = {
+    "suspga.Generation": {
+        "title": "suspga.Generation",
+        "description": "Statistics of one GA generation (objective over finite values).",
+        "type": "object",
+        "properties": {
+            "generation": {"type": "integer"},
+            "best": _NUMBER,
+            "mean": _NUMBER,
+            "std": _NUMBER,
+            "evaluations": {"type": "integer", "description": "requested, cumulative"},
+            "simulations": {"type": "integer", "description": "rollouts run, cumulative"},
+            "elapsed_s": _NUMBER,
+            "best_genes": _GENES,
+        },
+    },
+    "suspga.Individual": {
+        "title": "suspga.Individual",
+        "description": "One evaluated design. Metrics in SI units; null when failed.",
+        "type": "object",
+        "properties": {
+            "generation": {"type": "integer"},
+            "index": {"type": "integer"},
+            "genes": _GENES,
+            "objective": {"type": ["number", "null"]},
+            "metrics": {"type": "object"},
+            "cached": {"type": "boolean"},
+            "failure": {"type": ["string", "null"]},
+        },
+    },
+}
+SCHEMAS["suspga.GAState"] = {
+    "title": "suspga.GAState",
+    "description": "The GA's state after a generation, to resume the run from the log.",
+    "type": "object",
+    "properties": {
+        "generation": {"type": "integer"},
+        "population": {"type": "array", "items": {"type": "array", "items": _NUMBER}},
+        "objective": {"type": "array", "items": {"type": ["number", "null"]}},
+        "rng_state": {"type": "string", "description": "JSON of numpy bit_generator.state"},
+    },
+}
+_POINT = {
+    "type": "object",
+    "properties": {"genes": _GENES, "objectives": _GENES},
+}
+SCHEMAS["suspga.Front"] = {
+    "title": "suspga.Front",
+    "description": "An NSGA-II generation's Pareto front (feasible, non-dominated), SI units.",
+    "type": "object",
+    "properties": {
+        "generation": {"type": "integer"},
+        "objectives": {"type": "array", "items": {"type": "string"}},
+        "hypervolume": _NUMBER,
+        "reference": {"type": "array", "items": _NUMBER},
+        "evaluations": {"type": "integer"},
+        "simulations": {"type": "integer"},
+        "elapsed_s": _NUMBER,
+        "points": {"type": "array", "items": _POINT},
+        "weighted_optimum": {"type": ["object", "null"], "description": "final front only"},
+        "constraints": {"type": "array", "description": "final front only: metric, min, max"},
+    },
+}
+TOPICS = {
+    "/suspga/generation": "suspga.Generation",
+    "/suspga/pareto/front": "suspga.Front",
+    "/suspga/pareto/final": "suspga.Front",
+    "/suspga/state": "suspga.GAState",
+    "/suspga/individual": "suspga.Individual",
+    "/suspga/response/improvement": "suspga.Response",
+    "/suspga/response/best": "suspga.Response",
+    "/suspga/response/harder": "suspga.Response",
+    "/suspga/response/softer": "suspga.Response",
+}
+
+
+def response_schema(kind: Kind) -> dict:
+    """The ``suspga.Response`` schema of a kind: one sample of a design's response."""
+    return {
+        "title": "suspga.Response",
+        "description": f"One sample of a {kind.name} design's response, from static "
+        "equilibrium (SI units).",
+        "type": "object",
+        "properties": {
+            "label": {"type": "string"},
+            "generation": {"type": "integer"},
+            "genes": _GENES,
+            "t": {"type": "number", "description": "simulation time, s"},
+            **{
+                s.name: {"type": "number", "description": f"{s.label}, {s.unit}"}
+                for s in kind.signals
+            },
+            "road": {"type": "number", "description": "road elevation under the front tyre, m"},
+        },
+    }
+
+
+# the non-signal fields of a response sample
+RESPONSE_LABELS = ("label", "generation", "genes")

@@ -1,0 +1,85 @@
+"""Static equilibrium: where a design rests on a flat road before the run starts.
+
+Every run starts at rest at its own equilibrium, so that responses are measured
+from it (the report's convention). Newton's method on qacc(q) = 0 works for any
+MJCF of a kind, nonlinear elements included.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Equilibrium:
+    """Static equilibrium of a model on a flat road at the datum.
+
+    Attributes:
+        qpos: (nq,) joint positions at rest.
+        tire_forces_n: (ntyre,) static load of each tyre actuator, N.
+        state: (nstate,) the full physics state at rest (``mjSTATE_FULLPHYSICS``).
+    """
+
+    qpos: np.ndarray
+    tire_forces_n: np.ndarray
+    state: np.ndarray
+
+    @property
+    def tire_force_n(self) -> float:
+        """Total static tyre load, N (the quarter car's one tyre)."""
+        return float(np.sum(self.tire_forces_n))
+
+
+def static_equilibrium(
+    model: mujoco.MjModel,
+    data: mujoco.MjData | None = None,
+    *,
+    tol: float = 1e-12,
+    max_iter: int = 20,
+) -> Equilibrium:
+    """Solves qacc(q) = 0 at zero velocity and zero control by Newton's method.
+
+    The Jacobian d(qacc)/dq comes from central differences of ``mj_forward``; for a
+    linear model one iteration is exact, and a nonlinear MJCF (bump stops,
+    progressive springs) converges in a few.
+
+    Args:
+        model: the compiled model with its parameters written.
+        data: scratch data of a model of the same sizes, reset and overwritten (a
+            new ``MjData`` costs more than the solve: reuse one); ``None`` makes one.
+        tol: stop when max |qacc| (m/s^2) falls below this.
+        max_iter: Newton iterations at most.
+
+    Returns:
+        The equilibrium.
+    """
+    data = mujoco.MjData(model) if data is None else data
+    mujoco.mj_resetData(model, data)
+    data.ctrl[:] = 0.0
+    q = model.qpos0.copy()
+    eps = 1e-6
+
+    def qacc(qpos: np.ndarray) -> np.ndarray:
+        data.qpos[:] = qpos
+        data.qvel[:] = 0.0
+        mujoco.mj_forward(model, data)
+        return data.qacc.copy()
+
+    for _ in range(max_iter):
+        a = qacc(q)
+        if np.max(np.abs(a)) < tol:
+            break
+        jac = np.empty((model.nv, model.nq))
+        for j in range(model.nq):
+            dq = np.zeros(model.nq)
+            dq[j] = eps
+            jac[:, j] = (qacc(q + dq) - qacc(q - dq)) / (2 * eps)
+        q = q - np.linalg.solve(jac, a)
+    qacc(q)
+    state = np.empty(mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_FULLPHYSICS))
+    mujoco.mj_getState(model, data, state, mujoco.mjtState.mjSTATE_FULLPHYSICS)
+    # every actuator of a suspga vehicle is a tyre
+    return Equilibrium(qpos=q.copy(), tire_forces_n=data.actuator_force.copy(), state=state)

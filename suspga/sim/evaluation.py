@@ -1,0 +1,118 @@
+"""Population evaluation: designs -> batched rollouts -> metrics -> objective.
+
+:class:`Evaluator` is what an optimiser calls. It owns the compiled base model,
+the road input and the rollout thread pool for the life of a study, evaluates a
+list of designs chunk by chunk (memory bounded by the simulator's budget) and
+returns one flat table of metrics, with a failure reason per design.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from suspga.config.scenario import Scenario
+from suspga.ride.objectives import objective
+from suspga.sim.model import build_model
+from suspga.sim.rollout import DEFAULT_MAX_BATCH_BYTES, BatchSimulator
+from suspga.vehicles.base import Responses
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """Metrics of n designs.
+
+    Attributes:
+        designs: per design, gene name -> value.
+        metrics: metric JSON name (and ``objective``) -> (n,) values, SI units.
+        failure: per design, ``None`` or why it has no metrics.
+    """
+
+    designs: tuple[Mapping[str, float], ...]
+    metrics: Mapping[str, np.ndarray]
+    failure: tuple[str | None, ...]
+
+    def row(self, i: int) -> dict[str, float]:
+        """Design i's metrics as plain floats."""
+        return {name: float(values[i]) for name, values in self.metrics.items()}
+
+
+class Evaluator:
+    """Evaluates designs of one scenario with batched MuJoCo rollouts.
+
+    Args:
+        scenario: the scenario.
+        threads: rollout threads; ``None`` means all cores.
+        max_batch_bytes: memory budget of one chunk of trajectories, bytes.
+    """
+
+    def __init__(
+        self,
+        scenario: Scenario,
+        *,
+        threads: int | None = None,
+        max_batch_bytes: int = DEFAULT_MAX_BATCH_BYTES,
+    ):
+        self.scenario = scenario
+        self.model = build_model(scenario)
+        self.road = scenario.road_input()
+        self.simulator = BatchSimulator(
+            self.model,
+            scenario.kind,
+            self.road,
+            road_behind=scenario.road_input,
+            nthread=threads,
+            max_batch_bytes=max_batch_bytes,
+        )
+        # the lowest-objective design of the last evaluate() call and its responses,
+        # kept so that a log can record a new best without simulating it again
+        self.last_best: tuple[dict[str, float], Responses] | None = None
+
+    def __enter__(self) -> Evaluator:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def close(self) -> None:
+        self.simulator.close()
+
+    def responses(self, designs: Sequence[Mapping[str, float]]) -> Responses:
+        """Time histories of a few designs (one chunk), for logs and figures."""
+        params = [self.scenario.parameters(d) for d in designs]
+        return self.simulator.simulate_chunk(params)
+
+    def evaluate(self, designs: Sequence[Mapping[str, float]]) -> Evaluation:
+        """Simulates and scores designs.
+
+        Args:
+            designs: per design, gene name -> value (SI units).
+
+        Returns:
+            The designs' metrics and objective, in input order.
+        """
+        params = [self.scenario.parameters(d) for d in designs]
+        columns: dict[str, list[np.ndarray]] = {}
+        failure: list[str | None] = []
+        best_f = np.inf
+        self.last_best = None
+        for start, responses in self.simulator.simulate(params):
+            chunk_params = params[start : start + len(responses)]
+            metrics = self.scenario.kind.ride_metrics(
+                responses, chunk_params, body_freq=self.scenario.body_freq
+            )
+            metrics["objective"] = objective(metrics, self.scenario.objective)
+            i = int(np.argmin(metrics["objective"]))
+            if metrics["objective"][i] < best_f:
+                best_f = float(metrics["objective"][i])
+                self.last_best = (dict(designs[start + i]), responses.row(i))
+            for name, values in metrics.items():
+                columns.setdefault(name, []).append(values)
+            failure.extend(responses.failure)
+        return Evaluation(
+            designs=tuple(dict(d) for d in designs),
+            metrics={name: np.concatenate(parts) for name, parts in columns.items()},
+            failure=tuple(failure),
+        )

@@ -1,0 +1,172 @@
+"""Where a population is evaluated: the local thread pool, or a Dask cluster.
+
+An executor has ``evaluate(designs) -> Evaluation`` and ``close()``. Every
+implementation returns exactly what the local :class:`~suspga.sim.evaluation.Evaluator`
+returns for the same designs (each design's rollout and metrics are independent
+of the others), so the seed alone decides the run.
+
+- ``local``: the :class:`~suspga.sim.evaluation.Evaluator` itself (one process, all cores).
+- ``dask-local:N``: a Dask ``LocalCluster`` of N single-threaded worker processes on
+  127.0.0.1, started and stopped with the run.
+- ``dask://HOST:PORT``: an existing Dask scheduler.
+
+On Dask, each worker builds its own compiled model and rollout pool once (a worker
+plugin) and keeps them between generations; a generation goes out as a few chunks
+per worker, not one task per individual. A chunk lost with a worker is re-run by
+the scheduler elsewhere. A Ray adapter would have the same shape: a per-actor
+evaluator and a map over chunks.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import hashlib
+import itertools
+from collections.abc import Mapping, Sequence
+from typing import Protocol
+
+import numpy as np
+
+from suspga.config.scenario import Scenario
+from suspga.errors import InputError
+from suspga.sim.evaluation import Evaluation, Evaluator
+
+PLUGIN_NAME = "suspga-evaluator"
+CHUNKS_PER_WORKER = 4
+
+
+def parse_executor(spec: str) -> str:
+    """Checks an ``--executor`` value; returns it unchanged."""
+    if spec == "local" or spec.startswith("dask://"):
+        return spec
+    if spec.startswith("dask-local:"):
+        count = spec.split(":", 1)[1]
+        if not count.isdigit() or not 1 <= int(count) <= 64:
+            raise InputError(f"dask-local:N needs N in 1..64, got {count!r}", file="--executor")
+        return spec
+    raise InputError(
+        f"unknown executor {spec!r} (local, dask-local:N or dask://HOST:PORT)", file="--executor"
+    )
+
+
+class Executor(Protocol):
+    """Where a population is evaluated (the local evaluator, a Dask cluster)."""
+
+    def evaluate(self, designs: Sequence[Mapping[str, float]]) -> Evaluation: ...
+
+    def close(self) -> None: ...
+
+
+def make_executor(spec: str, scen: Scenario, local: Evaluator) -> Executor:
+    """The executor for ``spec``; ``local`` is the run's own evaluator."""
+    if spec == "local":
+        return local
+    return DaskExecutor(scen, spec)
+
+
+def _worker_plugin_class():
+    from distributed import WorkerPlugin
+
+    class EvaluatorPlugin(WorkerPlugin):
+        """Builds the scenario's evaluator once per worker and keeps it."""
+
+        name = PLUGIN_NAME
+        idempotent = True
+
+        def __init__(self, scenario: Scenario):
+            self.scenario = scenario
+            self.evaluator: Evaluator | None = None
+
+        def setup(self, worker) -> None:
+            self.evaluator = Evaluator(self.scenario, threads=max(1, worker.state.nthreads))
+
+        def teardown(self, worker) -> None:
+            if self.evaluator is not None:
+                self.evaluator.close()
+
+    return EvaluatorPlugin
+
+
+def plugin_name(scen: Scenario) -> str:
+    """The worker plugin's name for one scenario: a cluster that outlives a run may
+    hold the evaluators of several scenarios, and a task must use its own."""
+    import cloudpickle
+
+    return f"{PLUGIN_NAME}-{hashlib.sha256(cloudpickle.dumps(scen)).hexdigest()[:16]}"
+
+
+def evaluate_chunk(designs: Sequence[Mapping[str, float]], plugin: str) -> tuple[dict, tuple]:
+    """A Dask task: one chunk of designs on this worker's evaluator of the scenario."""
+    from distributed import get_worker
+
+    evaluator = get_worker().plugins[plugin].evaluator
+    result = evaluator.evaluate(designs)
+    return dict(result.metrics), result.failure
+
+
+class DaskExecutor:
+    """Evaluates populations on a Dask cluster.
+
+    Args:
+        scen: the scenario (pickled to the workers; its MJCF text and road are inside
+            it, so the workers need no files of their own).
+        spec: ``dask-local:N`` or ``dask://HOST:PORT``.
+        chunks_per_worker: chunks a generation is cut into, per worker.
+    """
+
+    def __init__(self, scen: Scenario, spec: str, *, chunks_per_worker: int = CHUNKS_PER_WORKER):
+        try:
+            from distributed import Client, LocalCluster
+        except ImportError:
+            raise InputError(
+                "Dask is not installed: pip install 'suspga[dask]'", file="--executor"
+            ) from None
+        self.cluster = None
+        self.chunks_per_worker = chunks_per_worker
+        try:
+            if spec.startswith("dask-local:"):
+                self.cluster = LocalCluster(
+                    n_workers=int(spec.split(":", 1)[1]),
+                    threads_per_worker=1,
+                    processes=True,
+                    host="127.0.0.1",
+                    dashboard_address=None,
+                    silence_logs=50,
+                )
+                self.client = Client(self.cluster)
+            else:
+                self.client = Client("tcp://" + spec.removeprefix("dask://"), timeout=10)
+        except (OSError, TimeoutError) as exc:
+            self.close()
+            raise InputError(
+                f"cannot reach the Dask scheduler ({exc})", file="--executor"
+            ) from None
+        self.plugin = plugin_name(scen)
+        self.client.register_plugin(_worker_plugin_class()(scen), name=self.plugin)
+
+    @property
+    def workers(self) -> int:
+        return len(self.client.scheduler_info().get("workers", {}))
+
+    def evaluate(self, designs: Sequence[Mapping[str, float]]) -> Evaluation:
+        """Same contract as :meth:`Evaluator.evaluate`."""
+        designs = [dict(d) for d in designs]
+        nchunk = max(1, min(len(designs), self.chunks_per_worker * max(1, self.workers)))
+        bounds = np.linspace(0, len(designs), nchunk + 1).round().astype(int)
+        chunks = [designs[a:b] for a, b in itertools.pairwise(bounds) if b > a]
+        futures = self.client.map(evaluate_chunk, chunks, plugin=self.plugin, pure=False, retries=2)
+        parts = self.client.gather(futures)
+        metrics = {name: np.concatenate([p[0][name] for p in parts]) for name in parts[0][0]}
+        failure = tuple(f for p in parts for f in p[1])
+        return Evaluation(designs=tuple(designs), metrics=metrics, failure=failure)
+
+    def close(self) -> None:
+        client = getattr(self, "client", None)
+        if client is not None:
+            if self.cluster is None and getattr(self, "plugin", None):
+                # a cluster that outlives the run: free this scenario's evaluators
+                with contextlib.suppress(Exception):
+                    client.unregister_worker_plugin(self.plugin)
+            client.close()
+        if self.cluster is not None:
+            self.cluster.close()

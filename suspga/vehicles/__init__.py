@@ -1,0 +1,28 @@
+"""Vehicle kinds, one module each: everything that differs between kinds of vehicle
+lives in that kind's module (its parameters, MJCF elements, sensors, responses,
+metrics, exact reference, log signals, plots and replay); :mod:`~suspga.vehicles.base`
+holds what they share.
+
+A new kind is one module here exporting ``KIND`` (a :class:`~suspga.vehicles.base.Kind`),
+one MJCF folder ``mjcf/<name>/<name>.xml`` that declares
+``<custom><text name="suspga_kind" data="<name>"/></custom>``, and its name in
+:data:`MODULES` below.
+"""
+
+from __future__ import annotations
+
+import importlib
+
+from suspga.vehicles.base import Kind
+
+MODULES = ("quarter_car", "half_car")  # the registering line
+
+KINDS: dict[str, Kind] = {
+    kind.name: kind
+    for kind in (importlib.import_module(f"suspga.vehicles.{m}").KIND for m in MODULES)
+}
+DEFAULT_KIND = "quarter_car"  # an MJCF that declares no kind
+
+# every kind's parameters and metrics: a name means the same in every kind
+ALL_PARAMETERS = {n: p for k in KINDS.values() for n, p in k.parameters.items()}
+ALL_UNITS = {n: u for k in KINDS.values() for n, u in k.metrics.items()}

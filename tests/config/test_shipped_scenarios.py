@@ -1,0 +1,29 @@
+"""Every shipped scenario loads, and MuJoCo agrees with its kind's exact reference on
+it: the midpoint design over the scenario's first two seconds."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import pytest
+
+from suspga import config
+from tests.conftest import ROOT, worst_against_exact
+
+SCENARIOS = sorted((ROOT / "scenarios").glob("*.yaml"))
+
+
+@pytest.mark.parametrize("path", SCENARIOS, ids=lambda p: p.name)
+def test_shipped_scenario_agrees_with_the_exact_reference(path):
+    scen = config.load(path)
+    assert scen.genes
+    assert (scen.algorithm == "nsga2") == (scen.pareto is not None)
+    short = dataclasses.replace(
+        scen, simulation=dataclasses.replace(scen.simulation, duration_s=2.0)
+    )
+    worst = worst_against_exact(short, [{}])  # {}: every gene at its midpoint
+    if not scen.road_envelope_m:
+        # a point follower on a sampled road has no converged jerk peak (docs/design.md)
+        worst.pop("max_abs_body_jerk", None)
+    bad = {k: v for k, v in worst.items() if v > 0.005}
+    assert not bad, f"relative errors above 0.5 %: {bad}"
