@@ -15,7 +15,7 @@ import importlib
 
 from suspga.vehicles.base import Kind
 
-MODULES = ("quarter_car", "half_car")  # the registering line
+MODULES = ("quarter_car", "half_car", "quarter_car_seat")  # the registering line
 
 KINDS: dict[str, Kind] = {
     kind.name: kind
