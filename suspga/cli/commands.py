@@ -548,11 +548,12 @@ def cmd_inspect(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
 
 def cmd_layout(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
     _check_output(args.out, "--out")
-    kind, algorithm = KINDS["quarter_car"], "ga"
+    kind, algorithm, genes = KINDS["quarter_car"], "ga", {}
     if args.for_log is not None:
         record = read_log(args.for_log)
         kind, algorithm = record.kind, ("nsga2" if record.fronts else "ga")
-    text = json.dumps(foxglove_layout.build_layout(kind, algorithm), indent=1) + "\n"
+        genes = record.response_genes
+    text = json.dumps(foxglove_layout.build_layout(kind, algorithm, genes), indent=1) + "\n"
     tmp = args.out.with_name(f".{args.out.name}.tmp")
     tmp.write_text(text)
     os.replace(tmp, args.out)

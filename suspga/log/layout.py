@@ -10,21 +10,34 @@ beside the optimum after a GA where the kind has them. Import it once in Foxglov
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
+from suspga.log import scene
 from suspga.vehicles.base import Kind
 
 RESPONSE = "/suspga/response"
 
 
-def _series(path: str, label: str) -> dict:
-    return {"value": path, "enabled": True, "timestampMethod": "receiveTime", "label": label}
+def _series(path: str, label: str, line: float = 1.0) -> dict:
+    return {
+        "value": path,
+        "enabled": True,
+        "timestampMethod": "receiveTime",
+        "label": label,
+        "lineSize": line,
+    }
 
 
-def _plot(title: str, series: list[tuple[str, str]], x_path: str | None = None) -> dict:
-    """A Plot panel: ``series`` of (message path, label), against ``x_path`` (a field
-    of the same messages) or, by default, the log time (synced with the replay)."""
+COMPARED_LINE = 2.5  # the comparison designs' lines, wider: one near the optimum shows
+
+
+def _plot(title: str, series: list[tuple], x_path: str | None = None) -> dict:
+    """A Plot panel: ``series`` of (message path, label[, line width]), against
+    ``x_path`` (a field of the same messages) or, by default, the log time (synced with
+    the replay)."""
     config = {
-        "title": title,
-        "paths": [_series(p, label) for p, label in series],
+        "foxglovePanelTitle": title,  # the key the viewer reads for a panel's header
+        "paths": [_series(*item) for item in series],
         "showLegend": True,
     }
     if x_path is None:
@@ -39,25 +52,31 @@ def _plot(title: str, series: list[tuple[str, str]], x_path: str | None = None) 
 
 
 REPLAY = {
+    "foxglovePanelTitle": "3D replay of the design (side view, following the body)",
     "followMode": "follow-position",
     "followTf": "body",
-    "scene": {"enableStats": False},
+    # frames without labels or parent lines (the world origin is far behind the car)
+    "scene": {
+        "enableStats": False,
+        "transforms": {"showLabel": False, "axisScale": 0.5, "lineWidth": 0},
+    },
+    # a side view: the camera looks across the road at the body, wheels and springs
     "cameraState": {
-        "distance": 8,
+        "distance": 6,
         "perspective": True,
-        "phi": 70,
-        "thetaOffset": 90,
+        "phi": 80,
+        "thetaOffset": 0,
         "targetOffset": [0, 0, 0],
     },
     "transforms": {},
-    "topics": {"/scene": {"visible": True}},
+    "topics": {scene.STATIC: {"visible": True}, scene.MOVING: {"visible": True}},
     "layers": {
-        "grid": {
+        "grid": {  # on the ground frame, which drives along under the car
             "visible": True,
             "layerId": "foxglove.Grid",
-            "frameId": "world",
-            "size": 50,
-            "divisions": 50,
+            "frameId": scene.GROUND_FRAME,
+            "size": 20,
+            "divisions": 20,
         }
     },
 }
@@ -93,21 +112,39 @@ def _progress(algorithm: str) -> dict[str, dict]:
     }
 
 
-def _responses(kind: Kind, compared: bool) -> dict[str, dict]:
-    """One Plot panel per entry of the kind's plot table."""
+def _design_label(label: str, genes: Mapping[str, Mapping[str, float]]) -> str:
+    """``softer (ks 40,000, cs 10,000)`` when the log's genes are known, else ``softer``."""
+    values = genes.get(label)
+    if not values:
+        return label
+    text = ", ".join(
+        f"{k} {v:,.0f}" if abs(v) >= 100 else f"{k} {v:.4g}" for k, v in values.items()
+    )
+    return f"{label} ({text})"
+
+
+def _responses(
+    kind: Kind, compared: bool, genes: Mapping[str, Mapping[str, float]]
+) -> dict[str, dict]:
+    """One Plot panel per entry of the kind's plot table: the road behind, then the
+    optimum, then the comparison designs on top of it, each named with its genes (a
+    comparison design clipped to the bounds can lie close to the optimum)."""
     best = f"{RESPONSE}/best"
     panels = {}
     for plot in kind.plots:
         labels = {name: kind.signal(name).label for name in plot.signals}
-        series = [(f"{best}.{name}", label) for name, label in labels.items()]
+        series = [(f"{best}.road", "road")] if plot.road else []
+        series += [(f"{best}.{name}", label) for name, label in labels.items()]
         if compared and plot.compared:
             series += [
-                (f"{RESPONSE}/{other}.{name}", f"{label}, {other}")
+                (
+                    f"{RESPONSE}/{other}.{name}",
+                    f"{label}, {_design_label(other, genes)}",
+                    COMPARED_LINE,
+                )
                 for other in ("harder", "softer")
                 for name, label in labels.items()
             ]
-        if plot.road:
-            series.append((f"{best}.road", "road"))
         panels[f"Plot!{plot.key}"] = _plot(plot.title, series)
     return panels
 
@@ -124,11 +161,17 @@ def _stack(panels: list[str]) -> str | dict:
     }
 
 
-def build_layout(kind: Kind, algorithm: str = "ga") -> dict:
+def build_layout(
+    kind: Kind,
+    algorithm: str = "ga",
+    genes: Mapping[str, Mapping[str, float]] | None = None,
+) -> dict:
     """The Foxglove layout for a run of ``kind`` with ``algorithm`` (``ga``,
-    ``nsga2``): a JSON-able dict."""
+    ``nsga2``): a JSON-able dict. ``genes``: response label (``harder``...) -> the
+    design's genes, as a log records them, to name the comparison designs."""
     progress = _progress(algorithm)
-    responses = _responses(kind, compared=kind.comparison is not None and algorithm == "ga")
+    compared = kind.comparison is not None and algorithm == "ga"
+    responses = _responses(kind, compared, genes or {})
     p1, p2 = progress
     return {
         "configById": {"3D!replay": REPLAY, **progress, **responses},

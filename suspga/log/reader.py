@@ -81,8 +81,10 @@ class RunRecord:
         log recorded none: its parameter set tells (only the half car has ``iy``)."""
         name = self.metadata.get("kind")
         if name is None:
-            name = "half_car" if "iy" in json.loads(self.metadata.get("parameters", "{}")) else (
-                "quarter_car"
+            name = (
+                "half_car"
+                if "iy" in json.loads(self.metadata.get("parameters", "{}"))
+                else ("quarter_car")
             )
         if name not in KINDS:
             raise InputError(
@@ -161,12 +163,23 @@ def _take(record: RunRecord, samples: dict, topic: str, payload: dict) -> None:
     if topic == "/suspga/generation":
         record.generations.append(payload)
     elif topic == "/suspga/individual":
+        # version 3 leaves out a failed design's objective and a success's failure
+        payload.setdefault("objective", None)
+        payload.setdefault("failure", None)
         record.individuals.append(payload)
     elif topic == "/suspga/state":
+        population = payload["population"]
+        if population and isinstance(population[0], dict):  # version 3: objects
+            payload["objective"] = [p.get("objective") for p in population]
+            payload["population"] = [p["genes"] for p in population]
         record.states.append(payload)
     elif topic == "/suspga/pareto/front":
         record.fronts.append(payload)
     elif topic == "/suspga/pareto/final":
+        payload.setdefault("weighted_optimum", None)
+        for c in payload.get("constraints", []):
+            c.setdefault("min", None)
+            c.setdefault("max", None)
         record.final_front = payload
     elif topic.startswith("/suspga/response/"):
         label = topic.rsplit("/", 1)[-1]

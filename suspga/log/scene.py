@@ -4,6 +4,13 @@
 The kind says what moves where (boxes, wheels, springs, in the world frame); this
 module only draws: the road as a line, wheels as cylinders, bodies as boxes locked
 to their frames, springs as zig-zag lines.
+
+The scene is complete at every instant, also after a seek (when the viewer replays
+only the latest message of each topic before the new time): everything that does not
+change shape (the road, the wheels, the bodies, locked to their frames) is one message
+on its own topic, ``/scene/static``; each frame's springs go to ``/scene`` and each
+frame's transforms, with a ``ground`` frame under the car for a grid that follows
+it, to ``/tf``. Every transform and entity carries its log time.
 """
 
 from __future__ import annotations
@@ -20,43 +27,62 @@ _IDENTITY = fm.Quaternion(x=0.0, y=0.0, z=0.0, w=1.0)
 _ORIGIN = fm.Pose(position=fm.Vector3(x=0.0, y=0.0, z=0.0), orientation=_IDENTITY)
 
 
+STATIC, MOVING, TF = "/scene/static", "/scene", "/tf"  # the replay's topics
+GROUND_FRAME = "ground"  # under the car's first body, on the road datum
+
+
 def frames(rig: Rig, road: RoadInput, start_ns: int):
     """The replay at ``REPLAY_RATE_HZ``: first the static scene (road, wheels, bodies),
-    then per frame its log time (ns), transforms and spring entities.
+    then per frame its transforms and spring entities.
 
     Yields:
-        ("scene", log_time_ns, SceneUpdate) and ("tf", log_time_ns, FrameTransforms).
+        (topic, log time in ns, message): ``/scene/static`` once, then ``/tf``
+        (``FrameTransforms``) and ``/scene`` (``SceneUpdate``) per frame.
     """
-    boxes = [_box_entity(b) for b in rig.boxes]
-    yield "scene", start_ns, fm.SceneUpdate(entities=[_road_entity(road)])
-    yield (
-        "scene",
-        start_ns,
-        fm.SceneUpdate(entities=[*(_wheel_entity(name) for name, _, _ in rig.wheels), *boxes]),
-    )
+    stamp = _stamp(start_ns)
+    static = [
+        _road_entity(road, stamp),
+        *(_wheel_entity(name, stamp) for name, _, _ in rig.wheels),
+        *(_box_entity(b, stamp) for b in rig.boxes),
+    ]
+    yield STATIC, start_ns, fm.SceneUpdate(entities=static)
     step = max(1, round(1.0 / (REPLAY_RATE_HZ * road.timestep_s)))
+    lead = rig.boxes[0]
     for k in range(0, road.nstep, step):
         t_ns = start_ns + round(float(road.time_s[k]) * NS)
+        stamp = _stamp(t_ns)
         transforms = [
-            _transform(b.frame, float(b.x[k]), float(b.z[k]), float(b.pitch[k])) for b in rig.boxes
+            _transform(b.frame, float(b.x[k]), float(b.z[k]), float(b.pitch[k]), stamp)
+            for b in rig.boxes
         ]
-        transforms += [_transform(name, float(x[k]), float(z[k]), 0.0) for name, x, z in rig.wheels]
-        yield "tf", t_ns, fm.FrameTransforms(transforms=transforms)
+        transforms += [
+            _transform(name, float(x[k]), float(z[k]), 0.0, stamp) for name, x, z in rig.wheels
+        ]
+        transforms.append(_transform(GROUND_FRAME, float(lead.x[k]), 0.0, 0.0, stamp))
+        yield TF, t_ns, fm.FrameTransforms(transforms=transforms)
         coils = [
             _line_entity(
                 f"spring_{i}",
                 _coil(float(s.x[k]), float(s.low[k]), float(s.high[k])),
                 (0.85, 0.6, 0.2),
                 0.06,
+                stamp,
             )
             for i, s in enumerate(rig.springs)
         ]
-        yield "scene", t_ns, fm.SceneUpdate(entities=coils)
+        yield MOVING, t_ns, fm.SceneUpdate(entities=coils)
 
 
-def _transform(frame: str, x: float, z: float, pitch: float) -> fm.FrameTransform:
+def _stamp(t_ns: int) -> fm.Timestamp:
+    return fm.Timestamp(sec=t_ns // NS, nsec=t_ns % NS)
+
+
+def _transform(
+    frame: str, x: float, z: float, pitch: float, stamp: fm.Timestamp
+) -> fm.FrameTransform:
     """A frame at (x, 0, z) in the world, rotated by ``pitch`` about y (rad)."""
     return fm.FrameTransform(
+        timestamp=stamp,
         parent_frame_id="world",
         child_frame_id=frame,
         translation=fm.Vector3(x=x, y=0.0, z=z),
@@ -67,9 +93,14 @@ def _transform(frame: str, x: float, z: float, pitch: float) -> fm.FrameTransfor
 
 
 def _line_entity(
-    name: str, points: list[fm.Point3], rgb: tuple[float, float, float], thickness: float
+    name: str,
+    points: list[fm.Point3],
+    rgb: tuple[float, float, float],
+    thickness: float,
+    stamp: fm.Timestamp,
 ) -> fm.SceneEntity:
     return fm.SceneEntity(
+        timestamp=stamp,
         frame_id="world",
         id=name,
         lines=[
@@ -85,16 +116,17 @@ def _line_entity(
     )
 
 
-def _road_entity(road: RoadInput) -> fm.SceneEntity:
+def _road_entity(road: RoadInput, stamp: fm.Timestamp) -> fm.SceneEntity:
     """The road surface under the front wheel's path (at most about 4,000 points)."""
     x = road.distance_m[:: max(1, len(road.distance_m) // 4000)]
     z = np.interp(x, road.distance_m, road.elevation_m)
     points = [fm.Point3(x=float(a), y=0.0, z=float(b)) for a, b in zip(x, z, strict=True)]
-    return _line_entity("road", points, (0.3, 0.3, 0.3), 0.05)
+    return _line_entity("road", points, (0.3, 0.3, 0.3), 0.05, stamp)
 
 
-def _wheel_entity(frame: str) -> fm.SceneEntity:
+def _wheel_entity(frame: str, stamp: fm.Timestamp) -> fm.SceneEntity:
     return fm.SceneEntity(
+        timestamp=stamp,
         frame_id=frame,
         id=frame,
         frame_locked=True,
@@ -113,10 +145,11 @@ def _wheel_entity(frame: str) -> fm.SceneEntity:
     )
 
 
-def _box_entity(box: Box) -> fm.SceneEntity:
+def _box_entity(box: Box, stamp: fm.Timestamp) -> fm.SceneEntity:
     """A box whose underside is ``box.bottom`` m above its frame."""
     length, width, height = box.size
     return fm.SceneEntity(
+        timestamp=stamp,
         frame_id=box.frame,
         id=box.frame,
         frame_locked=True,

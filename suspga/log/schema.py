@@ -1,15 +1,21 @@
 """What a run log holds: its topics, their JSON schemas and the log's version.
 
-Version 2 (this one) records the vehicle kind and this version in the ``suspga``
-metadata record, and shapes the response schema after the kind's signal table
-(``Kind.signals``). Version 1 logs (no ``schema_version``) are still read.
+Every schema is one the Foxglove/Lichtblick viewer parses (its
+``packages/mcap-support/src/parseJsonSchema.ts``): one ``type`` string per property,
+``items`` on every array, no arrays of arrays. A value that may be missing (a failed
+design's objective) is left out of the message rather than written as null.
+
+Versions: 3 (this one) as above; 2 recorded the vehicle kind and the version in the
+``suspga`` metadata record and shaped the response schema after the kind's signal
+table (``Kind.signals``), with nullable types and nested arrays; 1 (no
+``schema_version``) recorded no kind. All three are read.
 """
 
 from __future__ import annotations
 
 from suspga.vehicles.base import Kind
 
-SCHEMA_VERSION = 2
+SCHEMA_VERSION = 3
 METADATA = "suspga"  # the metadata record's name
 
 _NUMBER = {"type": "number"}
@@ -32,16 +38,17 @@ SCHEMAS: dict[str, dict] = {
     },
     "suspga.Individual": {
         "title": "suspga.Individual",
-        "description": "One evaluated design. Metrics in SI units; null when failed.",
+        "description": "One evaluated design. Metrics in SI units; a failed design has no "
+        "objective and null metrics.",
         "type": "object",
         "properties": {
             "generation": {"type": "integer"},
             "index": {"type": "integer"},
             "genes": _GENES,
-            "objective": {"type": ["number", "null"]},
-            "metrics": {"type": "object"},
+            "objective": {"type": "number", "description": "absent when the design failed"},
+            "metrics": {"type": "object", "additionalProperties": {"type": "number"}},
             "cached": {"type": "boolean"},
-            "failure": {"type": ["string", "null"]},
+            "failure": {"type": "string", "description": "why it failed; absent if it did not"},
         },
     },
 }
@@ -51,8 +58,16 @@ SCHEMAS["suspga.GAState"] = {
     "type": "object",
     "properties": {
         "generation": {"type": "integer"},
-        "population": {"type": "array", "items": {"type": "array", "items": _NUMBER}},
-        "objective": {"type": "array", "items": {"type": ["number", "null"]}},
+        "population": {
+            "type": "array",
+            "items": {
+                "type": "object",
+                "properties": {
+                    "genes": {"type": "array", "items": _NUMBER},
+                    "objective": {"type": "number", "description": "absent when not finite"},
+                },
+            },
+        },
         "rng_state": {"type": "string", "description": "JSON of numpy bit_generator.state"},
     },
 }
@@ -73,8 +88,28 @@ SCHEMAS["suspga.Front"] = {
         "simulations": {"type": "integer"},
         "elapsed_s": _NUMBER,
         "points": {"type": "array", "items": _POINT},
-        "weighted_optimum": {"type": ["object", "null"], "description": "final front only"},
-        "constraints": {"type": "array", "description": "final front only: metric, min, max"},
+        "weighted_optimum": {
+            "type": "object",
+            "description": "final front only, when the polish ran",
+            "properties": {
+                "design": _GENES,
+                "objectives": _GENES,
+                "objective": _NUMBER,
+                "simulations": {"type": "integer"},
+            },
+        },
+        "constraints": {
+            "type": "array",
+            "description": "final front only",
+            "items": {
+                "type": "object",
+                "properties": {
+                    "metric": {"type": "string"},
+                    "min": {"type": "number", "description": "absent: no lower bound"},
+                    "max": {"type": "number", "description": "absent: no upper bound"},
+                },
+            },
+        },
     },
 }
 TOPICS = {

@@ -24,8 +24,11 @@ Contents (topics; JSON schemas are in :data:`SCHEMAS`):
 - ``/tf`` (``foxglove.FrameTransforms``) and ``/scene`` (``foxglove.SceneUpdate``): a 3D
   replay of the final best driving the road.
 
-Timestamps: optimisation topics at the run's wall-clock time; responses and the 3D
-replay at run start + simulation time.
+Timestamps: the log's time axis is simulation time from the run's start, so that a
+viewer's time-axis plots and 3D replay cover just the road. Responses and the replay
+sit at start + simulation time; the optimisation topics (generations, individuals,
+GA state, fronts) at the start, in the order written, their wall-clock time in their
+``elapsed_s`` field (their plots use the generation as the x axis).
 """
 
 from __future__ import annotations
@@ -137,8 +140,11 @@ class RunLog:
             )
             for topic, name in TOPICS.items()
         }
-        self._tf = channels.FrameTransformsChannel("/tf", context=self._context)
-        self._scene = channels.SceneUpdateChannel("/scene", context=self._context)
+        self._replay = {
+            scene.TF: channels.FrameTransformsChannel(scene.TF, context=self._context),
+            scene.MOVING: channels.SceneUpdateChannel(scene.MOVING, context=self._context),
+            scene.STATIC: channels.SceneUpdateChannel(scene.STATIC, context=self._context),
+        }
         self._generation = 0
         self._index = 0
         self._best: float = float("inf")
@@ -199,19 +205,20 @@ class RunLog:
     def individuals(self, records: Sequence[Record]) -> None:
         """Listener for :class:`~suspga.optim.problem.CachedObjective`: logs each record."""
         names = self.scenario_genes
-        now = time.time_ns()
         for r in records:
             self._channels["/suspga/individual"].log(
-                {
-                    "generation": self._generation,
-                    "index": self._index,
-                    "genes": dict(zip(names, map(float, r.genes), strict=True)),
-                    "objective": _finite(r.objective),
-                    "metrics": {k: _finite(v) for k, v in r.metrics.items()},
-                    "cached": r.cached,
-                    "failure": r.failure,
-                },
-                log_time=now,
+                _present(
+                    {
+                        "generation": self._generation,
+                        "index": self._index,
+                        "genes": dict(zip(names, map(float, r.genes), strict=True)),
+                        "objective": _finite(r.objective),
+                        "metrics": {k: _finite(v) for k, v in r.metrics.items()},
+                        "cached": r.cached,
+                        "failure": r.failure,
+                    }
+                ),
+                log_time=self.start_ns,
             )
             self._index += 1
 
@@ -222,20 +229,29 @@ class RunLog:
     def state(self, snapshot: GAState, elapsed_s: float) -> None:
         """Logs the GA state after a generation (flushed with the generation)."""
         self._channels["/suspga/state"].log(
-            {
-                "generation": snapshot.generation,
-                "population": snapshot.population.tolist(),
-                "objective": [_finite(v) for v in snapshot.objective],
-                "rng_state": json.dumps(snapshot.rng_state),
-            },
-            log_time=self.start_ns + int(elapsed_s * scene.NS),
+            _state_message(
+                snapshot.generation,
+                snapshot.population.tolist(),
+                [_finite(v) for v in snapshot.objective],
+                json.dumps(snapshot.rng_state),
+            ),
+            log_time=self.start_ns,
         )
 
     def carry_over(self, record: RunRecord, upto: int) -> None:
-        """Copies a previous log's generations 0..upto into this one (for resume)."""
+        """Copies a previous log's generations 0..upto into this one (for resume), in
+        this version's message shapes (the reader reads every version alike)."""
+        states = [
+            _state_message(x["generation"], x["population"], x["objective"], x["rng_state"])
+            for x in record.states
+            if x["generation"] <= upto
+        ]
         for topic, items in (
-            ("/suspga/individual", [i for i in record.individuals if i["generation"] <= upto]),
-            ("/suspga/state", [x for x in record.states if x["generation"] <= upto]),
+            (
+                "/suspga/individual",
+                [_present(i) for i in record.individuals if i["generation"] <= upto],
+            ),
+            ("/suspga/state", states),
             ("/suspga/generation", [g for g in record.generations if g["generation"] <= upto]),
         ):
             for item in items:
@@ -266,7 +282,7 @@ class RunLog:
                     n: _finite(float(v)) for n, v in zip(names, best_genes, strict=True)
                 },
             },
-            log_time=self.start_ns + int(stats.elapsed_s * scene.NS),
+            log_time=self.start_ns,
         )
         improved = stats.best < self._best
         self._best = min(self._best, stats.best)
@@ -278,7 +294,7 @@ class RunLog:
         """Logs an NSGA-II generation: its statistics and its front; flushes."""
         self._channels["/suspga/pareto/front"].log(
             self._front_message(entry, objectives),
-            log_time=self.start_ns + int(entry.stats.elapsed_s * scene.NS),
+            log_time=self.start_ns,
         )
         first = entry.genes[0] if len(entry.genes) else np.full(len(self.scenario_genes), np.nan)
         self.generation(entry.stats, first)
@@ -292,14 +308,13 @@ class RunLog:
             FrontStats(last.stats, result.genes, result.objectives, result.hypervolume), objectives
         )
         message["reference"] = [float(v) for v in result.reference]
-        message["weighted_optimum"] = _jsonable(weighted) if weighted else None
+        if weighted:
+            message["weighted_optimum"] = _jsonable(weighted)
         message["constraints"] = [
-            {"metric": c.metric, "min": c.low, "max": c.high}
+            _present({"metric": c.metric, "min": c.low, "max": c.high})
             for c in (self.scenario.pareto.constraints if self.scenario.pareto else ())
         ]
-        self._channels["/suspga/pareto/final"].log(
-            message, log_time=self.start_ns + int(result.wall_s * scene.NS)
-        )
+        self._channels["/suspga/pareto/final"].log(message, log_time=self.start_ns)
         self._writer.flush()
 
     def _front_message(self, entry: FrontStats, objectives: Sequence[str]) -> dict:
@@ -369,9 +384,8 @@ class RunLog:
             params: the design's full parameters.
         """
         rig = self.scenario.kind.rig(responses, index, params, road.distance_m)
-        channels = {"scene": self._scene, "tf": self._tf}
         for topic, log_time, message in scene.frames(rig, road, self.start_ns):
-            channels[topic].log(message, log_time=log_time)
+            self._replay[topic].log(message, log_time=log_time)
         self._writer.flush()
 
     def attach_best(self, design: Mapping[str, float]) -> None:
@@ -385,6 +399,25 @@ class RunLog:
         self._writer.attach(
             log_time=log_time, create_time=log_time, name=name, media_type=media, data=data
         )
+
+
+def _present(message: Mapping) -> dict:
+    """The message without its null fields: the viewer's schemas have one type per field."""
+    return {k: v for k, v in message.items() if v is not None}
+
+
+def _state_message(
+    generation: int, population: list, objective: Sequence[float | None], rng_state: str
+) -> dict:
+    """The GA state as an array of objects (the viewer reads no arrays of arrays)."""
+    return {
+        "generation": generation,
+        "population": [
+            _present({"genes": list(x), "objective": f})
+            for x, f in zip(population, objective, strict=True)
+        ],
+        "rng_state": rng_state,
+    }
 
 
 def _finite(value: float) -> float | None:

@@ -83,4 +83,4 @@ def test_resume_a_cut_short_version_1_log_gives_the_uncut_run(tmp_path):
     assert payload["metrics"] == old.best["metrics"]
     new = read_log(resumed)
     assert [g["best"] for g in new.generations] == [g["best"] for g in old.generations]
-    assert new.schema_version == 2
+    assert new.schema_version == 3

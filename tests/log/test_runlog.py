@@ -76,8 +76,8 @@ def test_log_reads_back_with_crc_validation_and_matches_the_run(logged):
             ).iter_decoded_messages(topics=["/tf"])
         ]
     assert decoded["/tf"] == "foxglove.FrameTransforms"
-    assert decoded["/scene"] == "foxglove.SceneUpdate"
-    assert {t.child_frame_id for t in tf[0].transforms} == {"wheel", "body"}
+    assert decoded["/scene"] == decoded["/scene/static"] == "foxglove.SceneUpdate"
+    assert {t.child_frame_id for t in tf[0].transforms} == {"wheel", "body", "ground"}
 
     record = read_log(path)
     assert record.complete
@@ -101,8 +101,8 @@ def test_log_metadata_and_attachments(logged):
     assert meta["scenario"] == "known-optimum" and meta["seed"] == "5"
     assert meta["mujoco"] == mujoco.__version__ and meta["numpy"] == np.__version__
     assert int(meta["cpu_count"]) >= 1 and json.loads(meta["command"])[:2] == ["suspga", "optimize"]
-    assert meta["kind"] == "quarter_car" and meta["schema_version"] == "2"
-    assert record.kind.name == "quarter_car" and record.schema_version == 2
+    assert meta["kind"] == "quarter_car" and meta["schema_version"] == "3"
+    assert record.kind.name == "quarter_car" and record.schema_version == 3
     assert set(record.attachments) == {"model.xml", "scenario.yaml", "road.csv", "best.xml"}
     model = mujoco.MjModel.from_xml_string(record.attachments["model.xml"].decode())
     # the compiled model carries the scenario's values (midpoint genes, tyre damping 850)
@@ -136,9 +136,14 @@ def test_layout_paths_exist_in_a_real_log(logged, tmp_path):
     layout = assert_layout_fits(path, tmp_path / "layout.json")
     plots = {f"Plot!{p.key}" for p in KINDS["quarter_car"].plots}
     assert {"Plot!convergence", "Plot!spread", *plots} <= set(layout["configById"])
-    # --for picks the same layout for a quarter-car GA log
+    # --for picks the same panels for a quarter-car GA log, naming the comparison designs
     again = assert_layout_fits(path, tmp_path / "again.json", ["--for", str(path)])
-    assert again == layout
+    assert again["layout"] == layout["layout"] and set(again["configById"]) == set(
+        layout["configById"]
+    )
+    labels = [p["label"] for p in again["configById"]["Plot!fig8_10_displacement"]["paths"]]
+    genes = read_log(path).response_genes["softer"]
+    assert f"body displacement z1, softer (ks {genes['ks']:,.0f}, cs {genes['cs']:,.0f})" in labels
 
 
 def test_report_figures_and_summary_from_the_log_alone(logged, tmp_path):

@@ -244,7 +244,7 @@ def test_ga_optimises_a_half_car_and_reports_it(tmp_path):
     assert len(frames) == 50 * 3 + 1  # 3 s at 50 Hz, both ends
     for k in (0, 60, 150):
         tf = {t.child_frame_id: t for t in frames[k].transforms}
-        assert set(tf) == {"body", "front_wheel", "rear_wheel"}
+        assert set(tf) == {"body", "front_wheel", "rear_wheel", "ground"}
         pitch = np.interp(k / 50.0, best["t"], best["pitch"])  # the log keeps 200 Hz
         assert 2 * np.arcsin(tf["body"].rotation.y) == pytest.approx(pitch, abs=1e-9)
         gap = tf["front_wheel"].translation.x - tf["rear_wheel"].translation.x

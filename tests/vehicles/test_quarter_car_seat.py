@@ -184,7 +184,7 @@ def test_ga_optimises_logs_replays_and_reports_the_seat_car(tmp_path):
     best = record.responses["best"]
     for k in (0, 50, 100):
         tf = {t.child_frame_id: t for t in frames[k].transforms}
-        assert set(tf) == {"body", "seat", "wheel"}
+        assert set(tf) == {"body", "seat", "wheel", "ground"}
         rise = tf["seat"].translation.z - tf["body"].translation.z
         relative = np.interp(k / 50.0, best["t"], best["seat"] - best["z1"])
         assert rise == pytest.approx(0.45 + relative, abs=1e-9)
