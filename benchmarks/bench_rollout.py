@@ -7,13 +7,16 @@ ratios are fair on a shared, noisy machine:
 - minimal ``mujoco.rollout`` of the same MJCF: precomputed states and controls,
   nothing else, 1 and all threads;
 - suspga's BatchSimulator (parameters by name, equilibrium, road control,
-  response extraction) and Evaluator (plus all metrics), 1 and all threads;
+  response extraction), one model per design and packed (designs as separate trees
+  of one model, the pack size chosen as the Evaluator does), and the Evaluator
+  (packed, plus all metrics), 1 and all threads;
 - MuJoCo's default pipeline (the MJCF's disable flags cleared), for us/step.
 
 Then the timestep sweep: the largest dt whose metrics stay within 0.5 % of the
 exact linear solution on the sine and the measured rough road.
 
-Run: python benchmarks/bench_rollout.py [--designs 100] [--seconds 22.5] [--repeat 3] [--docs]
+Run: python benchmarks/bench_rollout.py [--designs 100] [--seconds 22.5] [--repeat 5]
+     [--no-sweep] [--pack-sweep] [--docs]
 (--docs writes the output, with the command and date, into docs/performance.md)
 """
 
@@ -38,7 +41,7 @@ from suspga.roads.files import read_profile
 from suspga.roads.profile import ProfileRoad
 from suspga.sim.equilibrium import static_equilibrium
 from suspga.sim.evaluation import Evaluator
-from suspga.sim.model import build_model, write_parameters
+from suspga.sim.model import build_model, build_pack, write_parameters
 from suspga.sim.rollout import BatchSimulator, default_threads
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -130,6 +133,12 @@ def throughput(args, out: Report) -> None:
     pools = {n: mj_rollout.Rollout(nthread=n) for n in counts}
     datas = {n: [mujoco.MjData(base) for _ in range(n)] for n in counts}
     sims = {n: BatchSimulator(base, scen.kind, road, nthread=n) for n in counts}
+    packed = {
+        n: BatchSimulator(
+            base, scen.kind, road, nthread=n, packer=lambda size: build_pack(scen, size)
+        )
+        for n in counts
+    }
     evaluators = {n: Evaluator(scen, threads=n) for n in counts}
     variants = {"plain mj_step loop": plain}
     for n in counts:
@@ -139,27 +148,32 @@ def throughput(args, out: Report) -> None:
         variants[f"suspga BatchSimulator, {n} thread(s)"] = lambda n=n: list(
             sims[n].simulate(params)
         )
+        variants[f"suspga packed (auto), {n} thread(s)"] = lambda n=n: list(
+            packed[n].simulate(params)
+        )
         variants[f"suspga Evaluator (+metrics), {n} thread(s)"] = lambda n=n: evaluators[
             n
         ].evaluate(designs)
     variants["MuJoCo default pipeline, 1 thread"] = lambda: pools[1].rollout(
         default_models, datas[1], x0, ctrl, nstep=nstep
     )
-    # interleaved rounds, best of each: drift on a shared machine hits all alike
+    # interleaved rounds, the median of each: drift on a shared machine hits all alike
     cpu0 = cpu_times()
-    rows = {name: float("inf") for name in variants}
+    times = {name: [] for name in variants}
     for _ in range(args.repeat):
         for name, fn in variants.items():
-            rows[name] = min(rows[name], best_of(1, fn))
+            times[name].append(best_of(1, fn))
+    rows = {name: float(np.median(t)) for name, t in times.items()}
     for n in counts:
         pools[n].__exit__(None, None, None)
         sims[n].close()
+        packed[n].close()
         evaluators[n].close()
 
     base_t = rows["plain mj_step loop"]
     out.print(
         f"{args.designs} designs x {args.seconds} s at 1 kHz = {steps / 1e6:.2f} M steps, "
-        f"{nthread} cores\n"
+        f"{nthread} cores, median of {args.repeat} interleaved rounds\n"
     )
     out.print(f"{'path':<44} {'s':>7} {'M steps/s':>10} {'us/step':>8} {'x plain':>8}")
     for name, t in rows.items():
@@ -175,7 +189,18 @@ def throughput(args, out: Report) -> None:
     ev_1 = rows["suspga Evaluator (+metrics), 1 thread(s)"]
     ev_n = rows[f"suspga Evaluator (+metrics), {n} thread(s)"]
     min_1 = rows["minimal rollout, 1 thread(s)"]
+    pk_1 = rows["suspga packed (auto), 1 thread(s)"]
+    pk_n = rows[f"suspga packed (auto), {n} thread(s)"]
     out.print()
+    out.print(
+        f"packed / one model per design throughput: 1 thread {sim_1 / pk_1:.2f}x, "
+        f"{n} threads {sim_n / pk_n:.2f}x"
+    )
+    if n > 1:
+        out.print(
+            f"speed-up 1 -> {n} threads: packed {pk_1 / pk_n:.3f}, minimal rollout "
+            f"{min_1 / minimal_n:.3f} (ratio {(pk_1 / pk_n) / (min_1 / minimal_n):.3f})"
+        )
     out.print(f"BatchSimulator / minimal rollout speed, {n} threads: {minimal_n / sim_n:.3f}")
     out.print(f"Evaluator / minimal rollout speed, {n} threads:      {minimal_n / ev_n:.3f}")
     if n > 1:
@@ -192,6 +217,44 @@ def throughput(args, out: Report) -> None:
         # a virtual machine's steal time: what the host gave to others while we ran
         d = cpu1 - cpu0
         out.print(f"CPU steal during the timings: {d[7] / d.sum():.1%} of this machine's CPU time")
+
+
+def pack_sweep(args, out: Report) -> None:
+    """Throughput per pack size on one thread, 200 designs (so that a pack of 200 exists)."""
+    scen = make_scenario(args.seconds)
+    rng = np.random.default_rng(1)
+    params = [
+        scen.parameters({"ks": float(k), "cs": float(c)})
+        for k, c in zip(
+            rng.uniform(40000, 170000, 200), rng.uniform(10000, 140000, 200), strict=True
+        )
+    ]
+    base, road = build_model(scen), scen.road_input()
+    sizes = (1, 10, 50, 100, 200)
+    sims = {
+        p: BatchSimulator(
+            base,
+            scen.kind,
+            road,
+            nthread=1,
+            packer=lambda size: build_pack(scen, size),
+            pack_size=p,
+        )
+        for p in sizes
+    }
+    times = {p: [] for p in sizes}
+    for _ in range(args.repeat):
+        for p, sim in sims.items():
+            times[p].append(best_of(1, lambda sim=sim: list(sim.simulate(params))))
+    for sim in sims.values():
+        sim.close()
+    steps = len(params) * road.nstep
+    one = float(np.median(times[1]))
+    out.print(f"\npack size sweep: 200 designs x {args.seconds} s at 1 kHz, 1 thread, median")
+    out.print(f"{'designs per pack':>17} {'s':>8} {'M car-steps/s':>14} {'x unpacked':>11}")
+    for p in sizes:
+        t = float(np.median(times[p]))
+        out.print(f"{p:>17} {t:8.3f} {steps / t / 1e6:14.3f} {one / t:11.2f}")
 
 
 def timestep_sweep(out: Report) -> None:
@@ -249,14 +312,17 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--designs", type=int, default=100)
     parser.add_argument("--seconds", type=float, default=22.5)
-    parser.add_argument("--repeat", type=int, default=3)
-    parser.add_argument("--no-sweep", action="store_true")
+    parser.add_argument("--repeat", type=int, default=5)
+    parser.add_argument("--no-sweep", action="store_true", help="skip the timestep sweep")
+    parser.add_argument("--pack-sweep", action="store_true", help="throughput per pack size")
     parser.add_argument(
         "--docs", action="store_true", help="also write the output into docs/performance.md"
     )
     args = parser.parse_args()
     out = Report("rollout", "python benchmarks/bench_rollout.py " + " ".join(sys.argv[1:]))
     throughput(args, out)
+    if args.pack_sweep:
+        pack_sweep(args, out)
     if not args.no_sweep:
         timestep_sweep(out)
     out.write_docs(args.docs)

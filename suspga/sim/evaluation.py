@@ -15,7 +15,7 @@ import numpy as np
 
 from suspga.config.scenario import Scenario
 from suspga.ride.objectives import objective
-from suspga.sim.model import build_model
+from suspga.sim.model import build_model, build_pack, pack_layout_holds
 from suspga.sim.rollout import DEFAULT_MAX_BATCH_BYTES, BatchSimulator
 from suspga.vehicles.base import Responses
 
@@ -46,6 +46,8 @@ class Evaluator:
         scenario: the scenario.
         threads: rollout threads; ``None`` means all cores.
         max_batch_bytes: memory budget of one chunk of trajectories, bytes.
+        pack_size: designs per packed model (1: one model per design); None chooses
+            per batch. Results are the same whatever it is.
     """
 
     def __init__(
@@ -54,10 +56,12 @@ class Evaluator:
         *,
         threads: int | None = None,
         max_batch_bytes: int = DEFAULT_MAX_BATCH_BYTES,
+        pack_size: int | None = None,
     ):
         self.scenario = scenario
         self.model = build_model(scenario)
         self.road = scenario.road_input()
+        packs = pack_layout_holds(self.model, build_pack(scenario, 2), 2)
         self.simulator = BatchSimulator(
             self.model,
             scenario.kind,
@@ -65,6 +69,9 @@ class Evaluator:
             road_behind=scenario.road_input,
             nthread=threads,
             max_batch_bytes=max_batch_bytes,
+            # an MJCF whose copies do not lay out as blocks is simulated unpacked
+            packer=(lambda size: build_pack(scenario, size)) if packs else None,
+            pack_size=pack_size,
         )
         # the lowest-objective design of the last evaluate() call and its responses,
         # kept so that a log can record a new best without simulating it again

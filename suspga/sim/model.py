@@ -89,21 +89,113 @@ def write_parameters(
         scratch: data of the same model to recompute derived constants with, when a
             structural parameter (a mass, a position) changed; None makes one.
     """
+    write_copies(model, kind, {"": values}, scratch)
+
+
+def write_copies(
+    model: mujoco.MjModel,
+    kind: Kind,
+    values: Mapping[str, Mapping[str, float]],
+    scratch: mujoco.MjData | None = None,
+) -> None:
+    """Writes each copy's parameter values into a model, the copies named by prefix
+    (``""``: a model of one vehicle; ``c3_``: copy 3 of a packed model), in place;
+    derived constants are recomputed once, after every copy is written.
+
+    Args:
+        model: the compiled model.
+        kind: its vehicle kind.
+        values: name prefix -> parameter name -> value in SI units.
+        scratch: data of the same model for the derived constants; None makes one.
+    """
     structure_changed = False
-    for name, value in values.items():
-        parameter = kind.parameters[name]
-        if parameter.structural and parameter.read(model) != float(value):
-            structure_changed = True
-        parameter.write(model, float(value))
+    for prefix, copy_values in values.items():
+        for name, value in copy_values.items():
+            parameter = kind.parameters[name]
+            if parameter.structural and parameter.read(model, prefix) != float(value):
+                structure_changed = True
+            parameter.write(model, float(value), prefix)
     if structure_changed:  # derived inertias depend on body masses and positions
         mujoco.mj_setConst(model, scratch if scratch is not None else mujoco.MjData(model))
     if kind.rest is not None:
-        kind.rest(model)
+        for prefix in values:
+            kind.rest(model, prefix)
 
 
-def read_parameters(model: mujoco.MjModel, kind: Kind) -> dict[str, float]:
-    """All of the kind's parameters in a compiled model, name -> SI value."""
-    return {name: p.read(model) for name, p in kind.parameters.items()}
+def read_parameters(model: mujoco.MjModel, kind: Kind, prefix: str = "") -> dict[str, float]:
+    """All of the kind's parameters in a compiled model (of the copy named by ``prefix``
+    in a packed one), name -> SI value."""
+    return {name: p.read(model, prefix) for name, p in kind.parameters.items()}
+
+
+def copy_prefix(i: int) -> str:
+    """The name prefix of copy ``i`` in a packed model."""
+    return f"c{i}_"
+
+
+def build_pack(scen: Scenario, copies: int) -> mujoco.MjModel:
+    """``copies`` copies of the scenario's vehicle as separate kinematic trees of one
+    model (MjSpec ``attach``, each copy's names prefixed ``c<i>_``), with the
+    scenario's options and values in every copy.
+
+    The copies share nothing (no coupling element joins two trees), so each one's
+    trajectory is the one it has alone, to the bit (tested), while MuJoCo's fixed cost
+    per step is paid once for all of them. Each copy's joints, actuators and sensors
+    form a block of the packed model's arrays in the single model's order (copy i's
+    ``qpos`` at ``i*nq``...); :func:`pack_layout_holds` checks that this holds.
+
+    Raises:
+        InputError: the MJCF does not compile (``vehicle.model``).
+    """
+    single = build_model(scen)
+    try:
+        parent = mujoco.MjSpec()
+        first = mujoco.MjSpec.from_string(scen.mjcf_xml)
+        for field in ("timestep", "integrator", "gravity", "disableflags", "enableflags"):
+            setattr(parent.option, field, getattr(first.option, field))
+        for i in range(copies):
+            child = mujoco.MjSpec.from_string(scen.mjcf_xml)
+            parent.attach(child, prefix=copy_prefix(i), frame=parent.worldbody.add_frame())
+        packed = parent.compile()
+    except ValueError as exc:
+        raise InputError(
+            f"MJCF {scen.model_path.name} does not pack ({str(exc).strip()[:200]})",
+            file=scen.source,
+            key="vehicle.model",
+        ) from None
+    packed.opt.timestep = single.opt.timestep
+    packed.opt.integrator = single.opt.integrator
+    write_copies(packed, scen.kind, {copy_prefix(i): scen.parameters() for i in range(copies)})
+    return packed
+
+
+def pack_layout_holds(single: mujoco.MjModel, packed: mujoco.MjModel, copies: int) -> bool:
+    """Whether copy i of ``packed`` holds the single model's joints, dofs, actuators and
+    sensors as the i-th block of each array, names and addresses alike."""
+    if (packed.nq, packed.nv, packed.nu, packed.na, packed.nsensordata) != tuple(
+        copies * n for n in (single.nq, single.nv, single.nu, single.na, single.nsensordata)
+    ):
+        return False
+    for i in range(copies):
+        prefix = copy_prefix(i)
+        for j in range(single.njnt):
+            name = single.joint(j).name
+            if name and (
+                packed.joint(prefix + name).qposadr[0] != single.jnt_qposadr[j] + i * single.nq
+                or packed.joint(prefix + name).dofadr[0] != single.jnt_dofadr[j] + i * single.nv
+            ):
+                return False
+        for a in range(single.nu):
+            name = single.actuator(a).name
+            if name and packed.actuator(prefix + name).id != a + i * single.nu:
+                return False
+        for k in range(single.nsensor):
+            name = single.sensor(k).name
+            if name and packed.sensor(prefix + name).adr[0] != (
+                single.sensor_adr[k] + i * single.nsensordata
+            ):
+                return False
+    return True
 
 
 _SAVE_LOCK = threading.Lock()

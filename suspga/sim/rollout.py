@@ -1,11 +1,12 @@
-"""Batched MuJoCo rollouts: one model per design, one road, many threads.
+"""Batched MuJoCo rollouts: many designs, one road, many threads.
 
-:class:`BatchSimulator` keeps a thread pool (``mujoco.rollout.Rollout``) and a set
-of per-design models between calls. Each call writes the designs' parameters
-into its models by name, starts every design at its own static equilibrium and
-replays the road through the tyre actuator. Only the sensors the metrics need
-are kept, and designs are simulated in chunks so that memory stays bounded
-whatever the population size.
+:class:`BatchSimulator` keeps a thread pool (``mujoco.rollout.Rollout``) and its
+models between calls. Each call writes the designs' parameters into its models by
+name, starts every design at its own static equilibrium and replays the road through
+the tyre actuators. Designs are packed several to a model (each a separate kinematic
+tree, ``sim.model.build_pack``), which pays MuJoCo's fixed cost per step once per pack
+instead of once per design; only the sensors the metrics need are kept, and designs
+are simulated in chunks so that memory stays bounded whatever the population size.
 """
 
 from __future__ import annotations
@@ -20,11 +21,13 @@ from mujoco import rollout as mj_rollout
 
 from suspga.roads.profile import RoadInput
 from suspga.sim.equilibrium import static_equilibrium
-from suspga.sim.model import read_parameters, write_parameters
+from suspga.sim.model import copy_prefix, read_parameters, write_copies, write_parameters
 from suspga.vehicles.base import Kind, Readout, Responses
 
 FULLPHYSICS = mujoco.mjtState.mjSTATE_FULLPHYSICS
 DEFAULT_MAX_BATCH_BYTES = 384 * 1024 * 1024  # one chunk's recorded trajectories
+MAX_PACK = 50  # designs per packed model at most (the sweep: docs/performance.md)
+SINGULAR = "no static equilibrium (singular stiffness)"
 
 
 def default_threads() -> int:
@@ -47,6 +50,15 @@ class BatchSimulator:
             needed by kinds whose rear wheels follow the front (the half car).
         nthread: rollout threads; ``None`` means all cores.
         max_batch_bytes: memory budget of one chunk's recorded trajectories, bytes.
+        packer: copies -> a packed model of that many copies of the vehicle as
+            separate trees (``sim.model.build_pack``); None simulates one model per
+            design.
+        pack_size: designs per packed model; None chooses per batch
+            (:meth:`pack_size_for`).
+        max_pack: the largest pack the automatic choice makes (docs/performance.md).
+
+    Packing is exact: each design's sensor data are bit-identical to its rollout alone
+    (tested), and a pack in which any design fails is simulated again unpacked.
 
     Use as a context manager, or call :meth:`close`, to stop the thread pool.
     """
@@ -60,6 +72,9 @@ class BatchSimulator:
         road_behind: Callable[[float], RoadInput] | None = None,
         nthread: int | None = None,
         max_batch_bytes: int = DEFAULT_MAX_BATCH_BYTES,
+        packer: Callable[[int], mujoco.MjModel] | None = None,
+        pack_size: int | None = None,
+        max_pack: int = MAX_PACK,
     ):
         if abs(road.timestep_s - model.opt.timestep) > 1e-15:
             raise ValueError("road time grid and model timestep differ")
@@ -75,9 +90,13 @@ class BatchSimulator:
         per_design = self.nrecord * (self.nstate + model.nsensordata + model.nu) * 8
         self.chunk = max(1, min(4096, max_batch_bytes // per_design))
         self._slices = {name: _sensor_slice(model, name) for name in self.kind.sensors}
+        self._clock = (np.arange(self.nrecord) + 1) * model.opt.timestep  # time after each step
         self._models: list[mujoco.MjModel] = []
         self._buffers: tuple[np.ndarray, np.ndarray] | None = None
-        self._no_equilibrium: set[int] = set()
+        self._packer = packer
+        self.pack_size = pack_size
+        self.max_pack = max_pack
+        self._packs: dict[int, tuple[list[mujoco.MjModel], list[mujoco.MjData]]] = {}
         self._datas = [mujoco.MjData(model) for _ in range(self.nthread)]
         self._pool = mj_rollout.Rollout(nthread=self.nthread)
         self._pool.__enter__()
@@ -114,42 +133,82 @@ class BatchSimulator:
 
     def simulate_chunk(self, designs: Sequence[Mapping[str, float]]) -> Responses:
         """Simulates up to :attr:`chunk` designs in one threaded rollout."""
-        state, sensordata, static_force = self.rollout(designs)
-        return self._responses(state, sensordata, static_force)
+        sensordata, static_force, failure = self.record(designs)
+        return self.kind.extract(
+            Readout(
+                time_s=self.road.time_s,
+                timestep_s=self.model.opt.timestep,
+                sensordata=sensordata,
+                slices=self._slices,
+                static_force_n=static_force,
+                gravity_mps2=abs(float(self.model.opt.gravity[2])),
+                failure=failure,
+            )
+        )
 
-    def rollout(
+    def pack_size_for(self, n: int) -> int:
+        """Designs per packed model for a batch of ``n``: enough packs to keep every
+        thread busy, at most :attr:`max_pack` designs each; 1 without a packer."""
+        if self._packer is None or n < 2:
+            return 1
+        if self.pack_size is not None:
+            return max(1, min(self.pack_size, n))
+        return max(1, min(self.max_pack, -(-n // self.nthread)))
+
+    def record(
         self, designs: Sequence[Mapping[str, float]]
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """The raw threaded rollout of up to :attr:`chunk` designs.
+    ) -> tuple[np.ndarray, np.ndarray, tuple[str | None, ...]]:
+        """The threaded rollout of up to :attr:`chunk` designs, packed or not.
 
         Returns:
-            state (n, nstep + 1, nstate) after each step, sensordata (n, nstep + 1,
-            nsensordata) before each step, and the static tyre loads (n, ntyre) in N.
-            The first two are views of buffers that the next call overwrites. The
-            extra step repeats the last control; only its sensors (at the state after
-            the road's last step) are used.
+            sensordata (n, nstep + 1, nsensordata) before each step, in the single
+            model's layout (the extra step repeats the last control; only its sensors,
+            at the state after the road's last step, are used), the static tyre loads
+            (n, ntyre) in N, and per design ``None`` or why its rollout is unusable.
+            The sensordata may be a view of a buffer that the next call overwrites.
         """
         n = len(designs)
         if n > self.chunk:
             raise ValueError(f"{n} designs exceed the chunk size {self.chunk}")
-        while len(self._models) < n:
-            self._models.append(copy.copy(self.model))
-        models = self._models[:n]
+        full = [{**self._base, **values} for values in designs]
+        pack = self.pack_size_for(n)
+        if pack == 1:
+            return self._record_unpacked(full)
+        return self._record_packed(full, pack)
+
+    def _equilibria(
+        self, models: Sequence[mujoco.MjModel], full: Sequence[Mapping[str, float]]
+    ) -> tuple[np.ndarray, np.ndarray, list[int]]:
+        """Writes each design into its model (one model may serve several designs in
+        turn) and finds its rest: states (n, nstate), static tyre loads (n, ntyre) and
+        the designs without an equilibrium (run from the model's reset state)."""
+        n = len(full)
         x0 = np.empty((n, self.nstate))
         static_force = np.empty((n, self.model.nu))
-        full = [{**self._base, **values} for values in designs]
-        self._no_equilibrium = set()
-        for i, (m, values) in enumerate(zip(models, full, strict=True)):
+        singular = []
+        for i, values in enumerate(full):
+            m = models[i % len(models)]
             write_parameters(m, self.kind, values, self._datas[0])
             try:
                 eq = static_equilibrium(m, self._datas[0])
             except np.linalg.LinAlgError:  # a degenerate design: run it, report it failed
-                self._no_equilibrium.add(i)
+                singular.append(i)
                 mujoco.mj_getState(m, self._datas[0], x0[i], FULLPHYSICS)
                 static_force[i] = np.nan
                 continue
             x0[i] = eq.state
             static_force[i] = eq.tire_forces_n
+        return x0, static_force, singular
+
+    def _record_unpacked(
+        self, full: Sequence[Mapping[str, float]]
+    ) -> tuple[np.ndarray, np.ndarray, tuple[str | None, ...]]:
+        """One model per design, one rollout over them all."""
+        n = len(full)
+        while len(self._models) < n:
+            self._models.append(copy.copy(self.model))
+        models = self._models[:n]
+        x0, static_force, singular = self._equilibria(models, full)
         ctrl = self._controls(full)
         if self._buffers is None or self._buffers[0].shape[0] < n:
             # reused between calls: no page faults for fresh output arrays each generation
@@ -166,7 +225,81 @@ class BatchSimulator:
             state=self._buffers[0][:n],
             sensordata=self._buffers[1][:n],
         )
-        return state, sensordata, static_force
+        failure = [
+            SINGULAR if i in singular else _failure(state[i], sensordata[i], self._clock)
+            for i in range(n)
+        ]
+        return sensordata, static_force, tuple(failure)
+
+    def _record_packed(
+        self, full: Sequence[Mapping[str, float]], size: int
+    ) -> tuple[np.ndarray, np.ndarray, tuple[str | None, ...]]:
+        """``size`` designs per packed model (the last pack filled up with copies of the
+        last design), one rollout over the packs; a pack in which any design failed is
+        simulated again one model per design, so that no design's result depends on the
+        others in its pack (a diverging copy resets the whole pack's simulation)."""
+        n = len(full)
+        npack = -(-n // size)
+        padded = [*full, *[full[-1]] * (npack * size - n)]
+        if not self._models:
+            self._models.append(copy.copy(self.model))
+        x0, static_force, singular = self._equilibria(self._models[:1], padded)
+        packs, datas = self._packs_of(size, npack)
+        single = self.model
+        nq, nv, na = single.nq, single.nv, single.na
+        scratch, packed_data = self._datas[0], datas[0]
+        packed_x0 = np.empty((npack, mujoco.mj_stateSize(packs[0], FULLPHYSICS)))
+        for p, model in enumerate(packs):
+            rows = range(p * size, (p + 1) * size)
+            write_copies(model, self.kind, {copy_prefix(i): padded[r] for i, r in enumerate(rows)})
+            mujoco.mj_resetData(model, packed_data)
+            for i, r in enumerate(rows):
+                mujoco.mj_setState(single, scratch, x0[r], FULLPHYSICS)
+                packed_data.qpos[i * nq : (i + 1) * nq] = scratch.qpos
+                packed_data.qvel[i * nv : (i + 1) * nv] = scratch.qvel
+                packed_data.act[i * na : (i + 1) * na] = scratch.act
+            mujoco.mj_getState(model, packed_data, packed_x0[p], FULLPHYSICS)
+        ctrl = self._controls(padded)  # (npack * size or 1, nrecord, nu)
+        if ctrl.shape[0] == 1:
+            ctrl = np.tile(ctrl[0], (1, size))[None]
+        else:
+            ctrl = (
+                ctrl.reshape(npack, size, self.nrecord, single.nu)
+                .transpose(0, 2, 1, 3)
+                .reshape(npack, self.nrecord, size * single.nu)
+            )
+        state, sensordata = self._pool.rollout(packs, datas, packed_x0, ctrl, nstep=self.nrecord)
+        # one contiguous block per design, as the unpacked path has it: numpy's
+        # reductions round alike only over alike memory layouts
+        per_design = np.ascontiguousarray(
+            sensordata.reshape(npack, self.nrecord, size, single.nsensordata)
+            .transpose(0, 2, 1, 3)
+            .reshape(npack * size, self.nrecord, single.nsensordata)[:n]
+        )
+        failure: list[str | None] = [None] * n
+        again = []
+        for p in range(npack):
+            rows = [r for r in range(p * size, (p + 1) * size) if r < n]
+            if set(rows) & set(singular) or _failure(state[p], sensordata[p], self._clock):
+                again += rows
+        if again:
+            redo, redo_static, redo_failure = self._record_unpacked([full[r] for r in again])
+            per_design[again] = redo
+            static_force[again] = redo_static
+            for r, reason in zip(again, redo_failure, strict=True):
+                failure[r] = reason
+        return per_design, static_force[:n], tuple(failure)
+
+    def _packs_of(self, size: int, npack: int) -> tuple[list[mujoco.MjModel], list[mujoco.MjData]]:
+        """``npack`` packed models of ``size`` designs (kept between calls) and one
+        packed data per thread."""
+        if size not in self._packs:
+            base = self._packer(size)
+            self._packs[size] = ([base], [mujoco.MjData(base) for _ in range(self.nthread)])
+        models, datas = self._packs[size]
+        while len(models) < npack:
+            models.append(copy.copy(models[0]))
+        return models[:npack], datas
 
     def _controls(self, full: Sequence[Mapping[str, float]]) -> np.ndarray:
         """Tyre controls (n or 1, nstep + 1, nu) that replay the road under every tyre,
@@ -195,29 +328,6 @@ class BatchSimulator:
                 raise ValueError("this vehicle has a rear wheel: give the simulator road_behind")
             self._delayed[behind_m] = self._road_behind(behind_m)
         return self._delayed[behind_m]
-
-    def _responses(
-        self, state: np.ndarray, sensordata: np.ndarray, static_force: np.ndarray
-    ) -> Responses:
-        dt = self.model.opt.timestep
-        expected_time = (np.arange(self.nrecord) + 1) * dt
-        failure: list[str | None] = []
-        for i in range(state.shape[0]):
-            if i in self._no_equilibrium:
-                failure.append("no static equilibrium (singular stiffness)")
-            else:
-                failure.append(_failure(state[i], sensordata[i], expected_time))
-        return self.kind.extract(
-            Readout(
-                time_s=self.road.time_s,
-                timestep_s=dt,
-                sensordata=sensordata,
-                slices=self._slices,
-                static_force_n=static_force,
-                gravity_mps2=abs(float(self.model.opt.gravity[2])),
-                failure=tuple(failure),
-            )
-        )
 
 
 def _failure(state: np.ndarray, sensordata: np.ndarray, expected_time: np.ndarray) -> str | None:

@@ -25,7 +25,9 @@ from scipy import linalg, signal
 GRAVITY_MPS2 = 9.81  # the MJCFs' gravity; the exact references use it for static loads
 
 Model = Any  # a compiled ``mujoco.MjModel`` (addressed by element names only)
-Field = Callable[[Model], tuple[np.ndarray, int]]
+# (model, name prefix) -> the array holding a value and its index; the prefix names one
+# copy of the vehicle in a packed model (``c3_suspension``), "" the vehicle alone
+Field = Callable[[Model, str], tuple[np.ndarray, int]]
 
 
 @dataclass(frozen=True)
@@ -53,41 +55,44 @@ class Parameter:
     structural: bool = False
     signed: bool = False
 
-    def read(self, model: Model) -> float:
-        array, index = self.field(model)
+    def read(self, model: Model, prefix: str = "") -> float:
+        array, index = self.field(model, prefix)
         return float(self.sign * array[index])
 
-    def write(self, model: Model, value: float) -> None:
-        array, index = self.field(model)
+    def write(self, model: Model, value: float, prefix: str = "") -> None:
+        array, index = self.field(model, prefix)
         array[index] = self.sign * value
 
 
 def joint_stiffness(joint: str) -> Field:
-    return lambda model: (model.jnt_stiffness, model.joint(joint).id)
+    return lambda model, prefix: (model.jnt_stiffness, model.joint(prefix + joint).id)
 
 
 def joint_damping(joint: str) -> Field:
-    return lambda model: (model.dof_damping, int(model.joint(joint).dofadr[0]))
+    return lambda model, prefix: (model.dof_damping, int(model.joint(prefix + joint).dofadr[0]))
 
 
 def actuator_bias(actuator: str, column: int) -> Field:
-    return lambda model: (model.actuator_biasprm[model.actuator(actuator).id], column)
+    return lambda model, prefix: (
+        model.actuator_biasprm[model.actuator(prefix + actuator).id],
+        column,
+    )
 
 
 def body_mass(body: str) -> Field:
-    return lambda model: (model.body_mass, model.body(body).id)
+    return lambda model, prefix: (model.body_mass, model.body(prefix + body).id)
 
 
 def body_inertia(body: str, axis: int) -> Field:
-    return lambda model: (model.body_inertia[model.body(body).id], axis)
+    return lambda model, prefix: (model.body_inertia[model.body(prefix + body).id], axis)
 
 
 def body_pos(body: str, axis: int) -> Field:
-    return lambda model: (model.body_pos[model.body(body).id], axis)
+    return lambda model, prefix: (model.body_pos[model.body(prefix + body).id], axis)
 
 
 def site_pos(site: str, axis: int) -> Field:
-    return lambda model: (model.site_pos[model.site(site).id], axis)
+    return lambda model, prefix: (model.site_pos[model.site(prefix + site).id], axis)
 
 
 def registry(*parameters: Parameter) -> dict[str, Parameter]:
@@ -306,8 +311,8 @@ class Kind:
         signals: what the log records of a design's responses.
         plots: the response plots of its layout and report.
         rig: (responses, index, params, road distance (nstep,)) -> the replay's :class:`Rig`.
-        rest: after its parameters are written, sets the kind's rest state in the
-            compiled model (preloads, ride height), or None.
+        rest: (model, name prefix) after its parameters are written, sets the kind's
+            rest state in the compiled model (preloads, ride height), or None.
         population_axes: two metrics for the report's Fig. 5 scatter, or None.
         comparison: gene -> value of the report's "harder" design, drawn beside the
             optimum (its "softer" one mirrors it), or None.
@@ -331,7 +336,7 @@ class Kind:
     signals: tuple[Signal, ...]
     plots: tuple[Plot, ...]
     rig: Callable[[Responses, int, Mapping[str, float], np.ndarray], Rig]
-    rest: Callable[[Model], None] | None = None
+    rest: Callable[[Model, str], None] | None = None
     population_axes: tuple[str, str] | None = None
     comparison: Mapping[str, float] | None = None
 

@@ -342,7 +342,7 @@ def exact(
     )
 
 
-def level_ride_height(model: Model) -> None:
+def level_ride_height(model: Model, prefix: str = "") -> None:
     """Preloads the suspension springs so that the car rests at its design ride
     height: suspension joints at zero, wheels level with the CG, body level.
 
@@ -353,10 +353,10 @@ def level_ride_height(model: Model) -> None:
     and inertia to the pitch that the textbook pitch-plane model does not have.
     """
     g = -float(model.opt.gravity[2])
-    ms = PARAMETERS["ms"].read(model)
-    a, b = PARAMETERS["a"].read(model), PARAMETERS["b"].read(model)
+    ms = PARAMETERS["ms"].read(model, prefix)
+    a, b = PARAMETERS["a"].read(model, prefix), PARAMETERS["b"].read(model, prefix)
     for joint, share in (("front_suspension", b / (a + b)), ("rear_suspension", a / (a + b))):
-        j = model.joint(joint)
+        j = model.joint(prefix + joint)
         stiffness = float(model.jnt_stiffness[j.id])
         if stiffness > 0:
             # joint force on the wheel: -k (q - ref); at q = 0 it must push down the load

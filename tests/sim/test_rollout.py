@@ -13,7 +13,7 @@ from suspga import config
 from suspga.config.scenario import SimulationSpec
 from suspga.sim.equilibrium import static_equilibrium
 from suspga.sim.evaluation import Evaluator
-from suspga.sim.model import build_model, read_parameters, write_parameters
+from suspga.sim.model import build_model, build_pack, read_parameters, write_parameters
 from suspga.sim.rollout import BatchSimulator
 from tests.conftest import ROOT, SPREAD, sine_mapping
 
@@ -33,22 +33,31 @@ def plain_loop(base: mujoco.MjModel, kind, params: dict, ctrl: np.ndarray, nstep
     return sensordata
 
 
+@pytest.mark.parametrize("pack", [1, 4], ids=["one model per design", "packed by 4"])
 @pytest.mark.parametrize("threads", [1, 2])
-def test_batch_equals_plain_mj_step_loop_exactly(threads):
+def test_batch_equals_plain_mj_step_loop_exactly(threads, pack):
     scen = config.from_mapping(sine_mapping(road__length=48.8))
     base = build_model(scen)
     road = scen.road_input()
     params = [scen.parameters(d) for d in SPREAD]
-    with BatchSimulator(base, scen.kind, road, nthread=threads) as sim:
-        _, sensordata, _ = sim.rollout(params)
+    with BatchSimulator(
+        base,
+        scen.kind,
+        road,
+        nthread=threads,
+        packer=lambda size: build_pack(scen, size),
+        pack_size=pack,
+    ) as sim:
+        assert sim.pack_size_for(len(params)) == pack
+        sensordata, _, failure = sim.record(params)
+    assert failure == (None,) * len(params)
     for i, p in enumerate(params):
         # the tyre replays the road: ctrl = kt*zg + ct*zg' (written out here, not imported)
         ctrl = (p["kt"] * road.elevation_m + p["ct"] * road.velocity_mps)[:, None]
         # one step beyond the road, holding the last control, closes the last velocity change
         ctrl = np.concatenate([ctrl, ctrl[-1:]])
-        np.testing.assert_array_equal(
-            sensordata[i], plain_loop(base, scen.kind, p, ctrl, road.nstep + 1)
-        )
+        expected = plain_loop(base, scen.kind, p, ctrl, road.nstep + 1)
+        np.testing.assert_array_equal(sensordata[i], expected)
 
 
 def test_results_do_not_depend_on_thread_count_or_chunking():
