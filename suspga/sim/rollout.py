@@ -87,7 +87,8 @@ class BatchSimulator:
         self.nstate = mujoco.mj_stateSize(model, FULLPHYSICS)
         # one step beyond the road: its sensors close the last step's velocity change
         self.nrecord = road.nstep + 1
-        per_design = self.nrecord * (self.nstate + model.nsensordata + model.nu) * 8
+        # state, sensors (twice: a packed rollout's and their per-design copy), controls
+        per_design = self.nrecord * (self.nstate + 2 * model.nsensordata + model.nu) * 8
         self.chunk = max(1, min(4096, max_batch_bytes // per_design))
         self._slices = {name: _sensor_slice(model, name) for name in self.kind.sensors}
         self._clock = (np.arange(self.nrecord) + 1) * model.opt.timestep  # time after each step
@@ -97,6 +98,7 @@ class BatchSimulator:
         self.pack_size = pack_size
         self.max_pack = max_pack
         self._packs: dict[int, tuple[list[mujoco.MjModel], list[mujoco.MjData]]] = {}
+        self._packed_buffers: dict[int, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
         self._datas = [mujoco.MjData(model) for _ in range(self.nthread)]
         self._pool = mj_rollout.Rollout(nthread=self.nthread)
         self._pool.__enter__()
@@ -268,14 +270,23 @@ class BatchSimulator:
                 .transpose(0, 2, 1, 3)
                 .reshape(npack, self.nrecord, size * single.nu)
             )
-        state, sensordata = self._pool.rollout(packs, datas, packed_x0, ctrl, nstep=self.nrecord)
+        state, sensordata, unpacked = self._pack_buffers(packs[0], size, npack)
+        state, sensordata = self._pool.rollout(
+            packs,
+            datas,
+            packed_x0,
+            ctrl,
+            nstep=self.nrecord,
+            state=state,
+            sensordata=sensordata,
+        )
         # one contiguous block per design, as the unpacked path has it: numpy's
         # reductions round alike only over alike memory layouts
-        per_design = np.ascontiguousarray(
-            sensordata.reshape(npack, self.nrecord, size, single.nsensordata)
-            .transpose(0, 2, 1, 3)
-            .reshape(npack * size, self.nrecord, single.nsensordata)[:n]
+        np.copyto(
+            unpacked.reshape(npack, size, self.nrecord, single.nsensordata),
+            sensordata.reshape(npack, self.nrecord, size, single.nsensordata).transpose(0, 2, 1, 3),
         )
+        per_design = unpacked[:n]
         failure: list[str | None] = [None] * n
         again = []
         for p in range(npack):
@@ -289,6 +300,24 @@ class BatchSimulator:
             for r, reason in zip(again, redo_failure, strict=True):
                 failure[r] = reason
         return per_design, static_force[:n], tuple(failure)
+
+    def _pack_buffers(
+        self, packed: mujoco.MjModel, size: int, npack: int
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Output buffers of ``npack`` packs of ``size`` (state, packed sensordata and
+        per-design sensordata), reused between calls: fresh arrays of this size cost
+        more in page faults than the copies into them."""
+        nstate = mujoco.mj_stateSize(packed, FULLPHYSICS)
+        held = self._packed_buffers.get(size)
+        if held is None or held[0].shape[0] < npack:
+            held = (
+                np.empty((npack, self.nrecord, nstate)),
+                np.empty((npack, self.nrecord, packed.nsensordata)),
+                np.empty((npack * size, self.nrecord, self.model.nsensordata)),
+            )
+            self._packed_buffers = {size: held}  # one pack size's buffers at a time
+        state, sensordata, unpacked = held
+        return state[:npack], sensordata[:npack], unpacked[: npack * size]
 
     def _packs_of(self, size: int, npack: int) -> tuple[list[mujoco.MjModel], list[mujoco.MjData]]:
         """``npack`` packed models of ``size`` designs (kept between calls) and one
