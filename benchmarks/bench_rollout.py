@@ -157,6 +157,8 @@ def throughput(args, out: Report) -> None:
     variants["MuJoCo default pipeline, 1 thread"] = lambda: pools[1].rollout(
         default_models, datas[1], x0, ctrl, nstep=nstep
     )
+    for fn in variants.values():  # warm up: first calls allocate models and buffers
+        fn()
     # interleaved rounds, the median of each: drift on a shared machine hits all alike
     cpu0 = cpu_times()
     times = {name: [] for name in variants}
@@ -242,6 +244,8 @@ def pack_sweep(args, out: Report) -> None:
         )
         for p in sizes
     }
+    for sim in sims.values():  # the first call allocates each pack size's buffers
+        list(sim.simulate(params))
     times = {p: [] for p in sizes}
     for _ in range(args.repeat):
         for p, sim in sims.items():

@@ -26,7 +26,7 @@ from suspga.vehicles.base import Kind, Readout, Responses
 
 FULLPHYSICS = mujoco.mjtState.mjSTATE_FULLPHYSICS
 DEFAULT_MAX_BATCH_BYTES = 384 * 1024 * 1024  # one chunk's recorded trajectories
-MAX_PACK = 50  # designs per packed model at most (the sweep: docs/performance.md)
+MAX_PACK = 100  # designs per packed model at most (the sweep: docs/performance.md)
 SINGULAR = "no static equilibrium (singular stiffness)"
 
 
@@ -87,8 +87,8 @@ class BatchSimulator:
         self.nstate = mujoco.mj_stateSize(model, FULLPHYSICS)
         # one step beyond the road: its sensors close the last step's velocity change
         self.nrecord = road.nstep + 1
-        # state, sensors (twice: a packed rollout's and their per-design copy), controls
-        per_design = self.nrecord * (self.nstate + 2 * model.nsensordata + model.nu) * 8
+        # state, sensors and controls (the packed path's buffers are the same per design)
+        per_design = self.nrecord * (self.nstate + model.nsensordata + model.nu) * 8
         self.chunk = max(1, min(4096, max_batch_bytes // per_design))
         self._slices = {name: _sensor_slice(model, name) for name in self.kind.sensors}
         self._clock = (np.arange(self.nrecord) + 1) * model.opt.timestep  # time after each step
@@ -98,7 +98,7 @@ class BatchSimulator:
         self.pack_size = pack_size
         self.max_pack = max_pack
         self._packs: dict[int, tuple[list[mujoco.MjModel], list[mujoco.MjData]]] = {}
-        self._packed_buffers: dict[int, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+        self._packed_buffers: tuple[np.ndarray, np.ndarray] | None = None
         self._datas = [mujoco.MjData(model) for _ in range(self.nthread)]
         self._pool = mj_rollout.Rollout(nthread=self.nthread)
         self._pool.__enter__()
@@ -135,7 +135,7 @@ class BatchSimulator:
 
     def simulate_chunk(self, designs: Sequence[Mapping[str, float]]) -> Responses:
         """Simulates up to :attr:`chunk` designs in one threaded rollout."""
-        sensordata, static_force, failure = self.record(designs)
+        sensordata, static_force, failure = self._record(designs)
         return self.kind.extract(
             Readout(
                 time_s=self.road.time_s,
@@ -163,19 +163,30 @@ class BatchSimulator:
         """The threaded rollout of up to :attr:`chunk` designs, packed or not.
 
         Returns:
-            sensordata (n, nstep + 1, nsensordata) before each step, in the single
-            model's layout (the extra step repeats the last control; only its sensors,
-            at the state after the road's last step, are used), the static tyre loads
-            (n, ntyre) in N, and per design ``None`` or why its rollout is unusable.
-            The sensordata may be a view of a buffer that the next call overwrites.
+            sensordata (n, nstep + 1, nsensordata) before each step, in one vehicle's
+            layout (the extra step repeats the last control; only its sensors, at the
+            state after the road's last step, are used), the static tyre loads (n,
+            ntyre) in N, and per design ``None`` or why its rollout is unusable. The
+            sensordata may be a view of a buffer that the next call overwrites.
         """
+        packed, static_force, failure = self._record(designs)
+        npack, nrecord, size, nsensor = packed.shape
+        per_design = packed.transpose(0, 2, 1, 3).reshape(npack * size, nrecord, nsensor)
+        return per_design[: len(designs)], static_force, failure
+
+    def _record(
+        self, designs: Sequence[Mapping[str, float]]
+    ) -> tuple[np.ndarray, np.ndarray, tuple[str | None, ...]]:
+        """As :meth:`record`, with the sensordata as the rollout left it: (npack,
+        nstep + 1, size, nsensordata), designs in packs of ``size`` (``Readout``)."""
         n = len(designs)
         if n > self.chunk:
             raise ValueError(f"{n} designs exceed the chunk size {self.chunk}")
         full = [{**self._base, **values} for values in designs]
         pack = self.pack_size_for(n)
         if pack == 1:
-            return self._record_unpacked(full)
+            sensordata, static_force, failure = self._record_unpacked(full)
+            return sensordata[:, :, None, :], static_force, failure
         return self._record_packed(full, pack)
 
     def _equilibria(
@@ -270,7 +281,7 @@ class BatchSimulator:
                 .transpose(0, 2, 1, 3)
                 .reshape(npack, self.nrecord, size * single.nu)
             )
-        state, sensordata, unpacked = self._pack_buffers(packs[0], size, npack)
+        state, sensordata = self._pack_buffers(packs[0], npack)
         state, sensordata = self._pool.rollout(
             packs,
             datas,
@@ -280,13 +291,8 @@ class BatchSimulator:
             state=state,
             sensordata=sensordata,
         )
-        # one contiguous block per design, as the unpacked path has it: numpy's
-        # reductions round alike only over alike memory layouts
-        np.copyto(
-            unpacked.reshape(npack, size, self.nrecord, single.nsensordata),
-            sensordata.reshape(npack, self.nrecord, size, single.nsensordata).transpose(0, 2, 1, 3),
-        )
-        per_design = unpacked[:n]
+        # copy i's sensors are the i-th block of its pack's: a view, no copy
+        layout = sensordata.reshape(npack, self.nrecord, size, single.nsensordata)
         failure: list[str | None] = [None] * n
         again = []
         for p in range(npack):
@@ -295,29 +301,23 @@ class BatchSimulator:
                 again += rows
         if again:
             redo, redo_static, redo_failure = self._record_unpacked([full[r] for r in again])
-            per_design[again] = redo
-            static_force[again] = redo_static
-            for r, reason in zip(again, redo_failure, strict=True):
+            for r, data, static, reason in zip(again, redo, redo_static, redo_failure, strict=True):
+                layout[r // size, :, r % size, :] = data
+                static_force[r] = static
                 failure[r] = reason
-        return per_design, static_force[:n], tuple(failure)
+        return layout, static_force[:n], tuple(failure)
 
-    def _pack_buffers(
-        self, packed: mujoco.MjModel, size: int, npack: int
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Output buffers of ``npack`` packs of ``size`` (state, packed sensordata and
-        per-design sensordata), reused between calls: fresh arrays of this size cost
-        more in page faults than the copies into them."""
+    def _pack_buffers(self, packed: mujoco.MjModel, npack: int) -> tuple[np.ndarray, np.ndarray]:
+        """Output buffers (state, sensordata) of ``npack`` packs like ``packed``, reused
+        between calls: fresh arrays of this size cost more in page faults than the
+        rollout's writes into them."""
         nstate = mujoco.mj_stateSize(packed, FULLPHYSICS)
-        held = self._packed_buffers.get(size)
-        if held is None or held[0].shape[0] < npack:
-            held = (
-                np.empty((npack, self.nrecord, nstate)),
-                np.empty((npack, self.nrecord, packed.nsensordata)),
-                np.empty((npack * size, self.nrecord, self.model.nsensordata)),
-            )
-            self._packed_buffers = {size: held}  # one pack size's buffers at a time
-        state, sensordata, unpacked = held
-        return state[:npack], sensordata[:npack], unpacked[: npack * size]
+        shape = (self.nrecord, packed.nsensordata)
+        held = self._packed_buffers
+        if held is None or held[1].shape[0] < npack or held[1].shape[1:] != shape:
+            held = (np.empty((npack, self.nrecord, nstate)), np.empty((npack, *shape)))
+            self._packed_buffers = held  # one pack size's buffers at a time
+        return held[0][:npack], held[1][:npack]
 
     def _packs_of(self, size: int, npack: int) -> tuple[list[mujoco.MjModel], list[mujoco.MjData]]:
         """``npack`` packed models of ``size`` designs (kept between calls) and one

@@ -124,11 +124,14 @@ class Readout:
     Attributes:
         time_s: (nstep,) sample times k*dt, s.
         timestep_s: dt, s.
-        sensordata: (n, nstep + 1, nsensordata): before each step and after the last.
-        slices: sensor name -> its columns in ``sensordata``.
+        sensordata: (npack, nstep + 1, size, nsensordata): before each step and after
+            the last, for designs in packs of ``size`` (``sim.model.build_pack``; size
+            1: one model per design): design i is copy i % size of pack i // size. A
+            pack's padding copies beyond the n designs are ignored.
+        slices: sensor name -> its columns in one vehicle's ``nsensordata``.
         static_force_n: (n, ntyre) static tyre loads, N.
         gravity_mps2: |g|, m/s^2.
-        failure: per design, ``None`` or why its rollout is not usable.
+        failure: per design, ``None`` or why its rollout is not usable; n designs.
     """
 
     time_s: np.ndarray
@@ -139,9 +142,17 @@ class Readout:
     gravity_mps2: float
     failure: tuple[str | None, ...]
 
+    def _per_design(self, x: np.ndarray) -> np.ndarray:
+        """(npack, samples, size) -> (n, samples), design-major; a contiguous copy when
+        packed (so that later arithmetic and reductions see the same memory layout,
+        and round alike, as one model per design), a view otherwise."""
+        npack, samples, size = x.shape
+        designs = np.moveaxis(x, 2, 1).reshape(npack * size, samples)[: len(self.failure)]
+        return np.ascontiguousarray(designs) if size > 1 else designs
+
     def value(self, sensor: str, axis: int = 0) -> np.ndarray:
         """One sensor component at the nstep sample times, (n, nstep)."""
-        return self.sensordata[:, :-1, self.slices[sensor]][:, :, axis]
+        return self._per_design(self.sensordata[:, :-1, :, self.slices[sensor]][..., axis])
 
     def change(self, sensor: str, axis: int = 0) -> np.ndarray:
         """A component measured from its value at t = 0 (static equilibrium), (n, nstep)."""
@@ -158,7 +169,7 @@ class Readout:
         solution (docs/design.md). Under RK4 the velocities are on the grid and the
         difference is the step's mean acceleration, half a step later: a shift no
         metric depends on."""
-        v = self.sensordata[:, :, self.slices[sensor]][:, :, axis]
+        v = self._per_design(self.sensordata[:, :, :, self.slices[sensor]][..., axis])
         return np.diff(v, axis=1) / self.timestep_s
 
 

@@ -140,4 +140,4 @@ def test_the_automatic_pack_keeps_every_thread_busy():
         assert sim.pack_size_for(1) == 1
         assert sim.pack_size_for(2) == 1  # two packs of one: both threads work
         assert sim.pack_size_for(8) == 4
-        assert sim.pack_size_for(10_000) == sim.max_pack
+        assert sim.pack_size_for(10_000) == sim.max_pack == 100

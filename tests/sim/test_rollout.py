@@ -68,9 +68,8 @@ def test_results_do_not_depend_on_thread_count_or_chunking():
     # a budget of about two designs per chunk forces six chunks
     model = build_model(scen)
     nstate = mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_FULLPHYSICS)
-    # state, sensors (packed and per design) and controls of every step, and one step
-    # beyond the road
-    per_design = (scen.nstep + 1) * (nstate + 2 * model.nsensordata + model.nu) * 8
+    # state, sensors and controls of every step, and one step beyond the road
+    per_design = (scen.nstep + 1) * (nstate + model.nsensordata + model.nu) * 8
     with Evaluator(scen, threads=2, max_batch_bytes=2 * per_design) as two:
         assert two.simulator.chunk == 2
         b = two.evaluate(designs)
