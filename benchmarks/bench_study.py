@@ -3,7 +3,7 @@
 Runs the default study (``suspga optimize`` without a log: scenarios/paper_pa42.yaml,
 seed 0) and splits its wall time into
 
-- rollouts: ``BatchSimulator.rollout`` (parameters, equilibria, controls, MuJoCo),
+- rollouts: ``BatchSimulator._record`` (parameters, equilibria, controls, MuJoCo),
 - responses and metrics: the rest of ``Evaluator.evaluate``,
 - GA bookkeeping: everything else (ask/tell, operators, cache, statistics, stopping),
 
@@ -29,7 +29,7 @@ from suspga.study import run_study
 SPENT = {"rollout": 0.0, "evaluate": 0.0}
 
 
-add_timer(rollout.BatchSimulator, "rollout", SPENT, "rollout")
+add_timer(rollout.BatchSimulator, "_record", SPENT, "rollout")
 add_timer(evaluation.Evaluator, "evaluate", SPENT, "evaluate")
 
 
