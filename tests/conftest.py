@@ -93,6 +93,16 @@ HALF = {
 }
 
 
+# corners of the 4-D box (soft/hard, under/over-damped, front/rear unlike) and a middle
+HALF_SPREAD = [
+    {"ks_f": 15000.0, "cs_f": 1000.0, "ks_r": 15000.0, "cs_r": 1000.0},
+    {"ks_f": 80000.0, "cs_f": 8000.0, "ks_r": 80000.0, "cs_r": 8000.0},
+    {"ks_f": 15000.0, "cs_f": 8000.0, "ks_r": 80000.0, "cs_r": 1000.0},
+    {"ks_f": 80000.0, "cs_f": 1000.0, "ks_r": 15000.0, "cs_r": 8000.0},
+    {"ks_f": 40000.0, "cs_f": 3000.0, "ks_r": 35000.0, "cs_r": 2500.0},
+]
+
+
 def half_mapping(**sections: object) -> dict:
     """A deep copy of the half-car sine scenario with whole sections replaced."""
     data = copy.deepcopy(HALF)

@@ -33,8 +33,17 @@ from suspga.roads import files as road_files
 from suspga.roads import iri
 from suspga.roads.profile import Profile, as_profile
 from suspga.sim.evaluation import Evaluator
+from suspga.sim.model import check_model
 from suspga.study import run_pareto_study, run_study
 from suspga.vehicles import KINDS
+
+
+def _scenario(path: str | Path) -> Scenario:
+    """A scenario read and checked, its MJCF compiled by the simulator's builder: every
+    problem is reported before any simulation or output."""
+    scen = config.load(path)
+    check_model(scen)
+    return scen
 
 
 def _check_output(path: Path, flag: str) -> None:
@@ -128,7 +137,7 @@ def cmd_road(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
 
 
 def cmd_simulate(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
-    scen = config.load(args.scenario)
+    scen = _scenario(args.scenario)
     design = config.parse_design(scen, args.design)
     with Evaluator(scen, threads=args.threads) as evaluator:
         result = evaluator.evaluate([design])
@@ -198,7 +207,7 @@ def _resume_settings(
         scen_path = Path(record.metadata["scenario_file"])
     except (KeyError, TypeError, ValueError) as exc:
         raise InputError(f"the log's settings are unreadable ({exc})", file=source) from None
-    scen = config.load(scen_path)
+    scen = _scenario(scen_path)
     if scen.name != record.scenario_name:
         raise InputError(f"{scen_path} is no longer the scenario the log ran", file=source)
     return scen, params, stop, seed, record
@@ -209,7 +218,7 @@ def cmd_optimize(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
     if args.resume is not None:
         scen, params, stop, seed, record = _resume_settings(args)
     else:
-        scen = config.load(args.scenario or config.default_scenario_path())
+        scen = _scenario(args.scenario or config.default_scenario_path())
         if scen.algorithm == "nsga2":
             return _optimize_pareto(args, scen, out, err)
         params, seed = _ga_settings(args, scen)
@@ -359,7 +368,7 @@ def _optimize_pareto(args: argparse.Namespace, scen: Scenario, out: IO[str], err
 def cmd_landscape(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
     if args.plot is not None:
         _check_output(args.plot, "--plot")
-    scen = config.load(args.scenario)
+    scen = _scenario(args.scenario)
     if len(scen.genes) != 2:
         raise InputError(
             f"a landscape needs exactly two free genes, found {len(scen.genes)}",

@@ -7,8 +7,9 @@ the dotted key and what is wrong. Defaults live here and in the records' own
 defaults, nowhere else.
 
 The vehicle kind is read from the MJCF's ``<custom><text name="suspga_kind">``
-declaration once, here; the MJCF is then compiled and checked by the simulator's
-own builder (``suspga.sim.model.check_model``), the one place MuJoCo compiles.
+declaration once, here, with no MuJoCo: compiling the MJCF and checking the kind's
+elements is the simulator's own builder's job (``suspga.sim.model.check_model``, which
+the CLI runs right after loading, before anything is written).
 """
 
 from __future__ import annotations
@@ -79,12 +80,11 @@ def resolve_model_path(model: str, *, base_dir: Path) -> Path:
     return shipped("mjcf", f"{model}/{model}.xml")
 
 
-def load(path: str | Path, *, check_model: bool = True) -> Scenario:
+def load(path: str | Path) -> Scenario:
     """Reads and checks a scenario file.
 
     Args:
         path: the YAML file.
-        check_model: also compile its MJCF and check the kind's elements (MuJoCo).
 
     Raises:
         InputError: anything wrong with the file, a key, or a road file it names.
@@ -110,19 +110,16 @@ def load(path: str | Path, *, check_model: bool = True) -> Scenario:
         where = f"line {mark.line + 1}" if mark is not None else None
         problem = getattr(exc, "problem", None) or "invalid YAML"
         raise InputError(f"YAML syntax error: {problem}", file=name, key=where) from None
-    return from_mapping(data, file=name, base_dir=path.resolve().parent, check_model=check_model)
+    return from_mapping(data, file=name, base_dir=path.resolve().parent)
 
 
-def from_mapping(
-    data: Any, *, file: str = "<memory>", base_dir: Path = Path(), check_model: bool = True
-) -> Scenario:
+def from_mapping(data: Any, *, file: str = "<memory>", base_dir: Path = Path()) -> Scenario:
     """Checks a scenario mapping (as from YAML) and resolves it.
 
     Args:
         data: the mapping.
         file: name used in error messages.
         base_dir: folder that relative paths (road files, MJCF) are resolved against.
-        check_model: also compile its MJCF and check the kind's elements (MuJoCo).
     """
     top = Reader(
         data,
@@ -222,11 +219,6 @@ def from_mapping(
         raw=data,
     )
     _check_run(scenario, top, sim)
-    if check_model:
-        # the simulator's own builder; imported here so that YAML alone needs no MuJoCo
-        from suspga.sim.model import check_model as compile_and_check
-
-        compile_and_check(scenario)
     return scenario
 
 

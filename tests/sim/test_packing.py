@@ -14,15 +14,7 @@ from suspga.config.scenario import SimulationSpec
 from suspga.sim.evaluation import Evaluator
 from suspga.sim.model import build_model, build_pack, copy_prefix, pack_layout_holds
 from suspga.sim.rollout import BatchSimulator
-from tests.conftest import SPREAD, half_mapping, sine_mapping
-
-HALF_SPREAD = [
-    {"ks_f": 15000.0, "cs_f": 1000.0, "ks_r": 15000.0, "cs_r": 1000.0},
-    {"ks_f": 80000.0, "cs_f": 8000.0, "ks_r": 80000.0, "cs_r": 8000.0},
-    {"ks_f": 15000.0, "cs_f": 8000.0, "ks_r": 80000.0, "cs_r": 1000.0},
-    {"ks_f": 80000.0, "cs_f": 1000.0, "ks_r": 15000.0, "cs_r": 8000.0},
-    {"ks_f": 40000.0, "cs_f": 3000.0, "ks_r": 35000.0, "cs_r": 2500.0},
-]
+from tests.conftest import HALF_SPREAD, SPREAD, half_mapping, sine_mapping
 
 
 def _scenarios():

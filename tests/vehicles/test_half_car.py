@@ -22,6 +22,7 @@ from suspga.vehicles import KINDS
 from suspga.vehicles.half_car import body_modes_hz
 from tests.conftest import (
     HALF,
+    HALF_SPREAD,
     assert_layout_fits,
     assert_png,
     half_mapping,
@@ -31,15 +32,6 @@ from tests.conftest import (
 )
 
 TOL = 0.005  # 0.5 %
-
-# corners of the 4-D box (soft/hard, under/over-damped, front/rear unlike) and a middle
-SPREAD = [
-    {"ks_f": 15000.0, "cs_f": 1000.0, "ks_r": 15000.0, "cs_r": 1000.0},
-    {"ks_f": 80000.0, "cs_f": 8000.0, "ks_r": 80000.0, "cs_r": 8000.0},
-    {"ks_f": 15000.0, "cs_f": 8000.0, "ks_r": 80000.0, "cs_r": 1000.0},
-    {"ks_f": 80000.0, "cs_f": 1000.0, "ks_r": 15000.0, "cs_r": 8000.0},
-    {"ks_f": 40000.0, "cs_f": 3000.0, "ks_r": 35000.0, "cs_r": 2500.0},
-]
 
 
 def test_scenario_reads_the_half_car_kind():
@@ -51,7 +43,7 @@ def test_scenario_reads_the_half_car_kind():
 
 
 def test_sine_road_metrics_match_exact_half_car():
-    worst = worst_against_exact(config.from_mapping(half_mapping()), SPREAD)
+    worst = worst_against_exact(config.from_mapping(half_mapping()), HALF_SPREAD)
     bad = {k: v for k, v in worst.items() if v > TOL}
     assert not bad, f"relative errors above 0.5 %: {bad}"
 
@@ -66,7 +58,7 @@ def test_rough_road_metrics_match_exact_half_car():
         road={"kind": "iso8608", "class": "B", "length": 200.0, "spacing": 0.1, "seed": 7},
         simulation={"timestep": 0.00025},
     )
-    worst = worst_against_exact(config.from_mapping(data), SPREAD)
+    worst = worst_against_exact(config.from_mapping(data), HALF_SPREAD)
     bad = {k: v for k, v in worst.items() if v > TOL}
     assert not bad, f"relative errors above 0.5 %: {bad}"
 
@@ -140,7 +132,7 @@ def test_symmetric_decoupled_half_car_is_two_quarter_cars():
 
 def test_body_modes_match_mujoco_linearisation():
     scen = config.from_mapping(half_mapping())
-    for design in SPREAD:
+    for design in HALF_SPREAD:
         p = scen.parameters(design)
         model = build_model(scen)
         undamped = {**p, "cs_f": 0.0, "cs_r": 0.0, "ct_f": 0.0, "ct_r": 0.0}
