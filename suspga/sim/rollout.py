@@ -256,7 +256,8 @@ class BatchSimulator:
         padded = [*full, *[full[-1]] * (npack * size - n)]
         if not self._models:
             self._models.append(copy.copy(self.model))
-        x0, static_force, singular = self._equilibria(self._models[:1], padded)
+        x0, static_force, singular = self._equilibria(self._models[:1], full)
+        x0 = np.concatenate([x0, np.repeat(x0[-1:], npack * size - n, axis=0)])
         packs, datas = self._packs_of(size, npack)
         single = self.model
         nq, nv, na = single.nq, single.nv, single.na

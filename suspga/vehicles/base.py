@@ -20,7 +20,7 @@ from dataclasses import dataclass
 from typing import Any, Protocol, TypeVar
 
 import numpy as np
-from scipy import linalg, signal
+from scipy import signal
 
 GRAVITY_MPS2 = 9.81  # the MJCFs' gravity; the exact references use it for static loads
 
@@ -424,9 +424,3 @@ def linear_run(
 def body_frequency_hz(stiffness: np.ndarray, mass: np.ndarray) -> np.ndarray:
     """sqrt(k/m)/2pi, Hz (any shape)."""
     return np.sqrt(stiffness / mass) / (2 * np.pi)
-
-
-def lowest_modes_hz(m: np.ndarray, k: np.ndarray, count: int) -> np.ndarray:
-    """The ``count`` lowest undamped natural frequencies of (M, K), Hz."""
-    omega2 = linalg.eigh(k, m, eigvals_only=True)
-    return np.sqrt(np.maximum(omega2[:count], 0.0)) / (2 * np.pi)
