@@ -110,6 +110,55 @@ def half_mapping(**sections: object) -> dict:
     return data
 
 
+# a light quarter car with every nonlinear component, over a dip and a bump on a flat
+# road (short: the nonlinear reference integrates in Python)
+POTHOLE = {
+    "name": "test-pothole",
+    "vehicle": {
+        "model": "quarter_car",
+        "sprung_mass": 400.0,
+        "unsprung_mass": 40.0,
+        "tire_stiffness": 200000.0,
+        "tire_damping": 200.0,
+        "damper": {
+            "kind": "bilinear",
+            "bump_low": 2500.0,
+            "bump_high": 900.0,
+            "rebound_low": 6000.0,
+            "rebound_high": 2000.0,
+            "knee": 0.1,
+        },
+        "bump_stop": {"clearance": 0.04, "stiffness": 300000.0},
+        "rebound_stop": {"clearance": 0.06, "stiffness": 300000.0},
+        "tire": {"lift_off": True},
+    },
+    "road": {
+        "kind": "event",
+        "length": 18.0,
+        "events": [
+            {"shape": "cosine_dip", "start": 4.0, "length": 0.8, "depth": 0.06},
+            {"shape": "half_sine", "start": 12.0, "length": 0.5, "height": 0.08},
+        ],
+    },
+    "speed": 15.0,
+    "simulation": {"timestep": 0.0005, "integrator": "rk4"},
+    "design": {"ks": [15000, 60000]},
+    "objective": {"kind": "metric", "metric": "wk_rms_body_accel"},
+}
+
+
+def pothole_mapping(**vehicle: object) -> dict:
+    """A deep copy of the pothole scenario, with ``vehicle`` sections replaced (None
+    removes one)."""
+    data = copy.deepcopy(POTHOLE)
+    for key, value in vehicle.items():
+        if value is None:
+            data["vehicle"].pop(key, None)
+        else:
+            data["vehicle"][key] = value
+    return data
+
+
 @pytest.fixture
 def sine_scenario() -> Scenario:
     return config.from_mapping(sine_mapping())

@@ -14,6 +14,7 @@ the CLI runs right after loading, before anything is written).
 
 from __future__ import annotations
 
+import itertools
 import math
 import xml.etree.ElementTree as ET
 from dataclasses import replace
@@ -23,6 +24,7 @@ from typing import Any
 import numpy as np
 import yaml
 
+from suspga.config.components import SECTION_OF, read_corners, section_keys
 from suspga.config.scenario import (
     MAX_GENERATIONS,
     MAX_POPULATION,
@@ -30,6 +32,7 @@ from suspga.config.scenario import (
     Gene,
     Scenario,
     SimulationSpec,
+    composed_kind,
 )
 from suspga.config.yaml_reader import Reader, number, safe_load
 from suspga.errors import InputError
@@ -45,9 +48,11 @@ from suspga.ride.objectives import (
 )
 from suspga.roads import files as road_files
 from suspga.roads import iso8608
+from suspga.roads.events import SHAPES, Event, EventRoad
 from suspga.roads.profile import UNITS_TO_M, ProfileRoad, Road, SineRoad
 from suspga.vehicles import DEFAULT_KIND, KINDS
 from suspga.vehicles.base import Kind, Parameter
+from suspga.vehicles.components import Fitted, corner_values, parameter_names
 
 INTEGRATOR_NAMES = ("implicitfast", "implicit", "euler", "rk4")
 MAX_STEPS = 5_000_000  # one design's run (about 0.6 GB of trajectory); beyond, a typo
@@ -145,17 +150,23 @@ def from_mapping(data: Any, *, file: str = "<memory>", base_dir: Path = Path()) 
     scenario_name = top.string("name", Path(file).stem)
 
     all_keys = {p.key for k in KINDS.values() for p in k.parameters.values()}
+    all_keys |= {key for k in KINDS.values() for key in section_keys(k.corners)}
     veh = Reader(top.raw("vehicle", {}), file, "vehicle", {"model", *all_keys})
     model_path = resolve_model_path(veh.string("model", DEFAULT_KIND), base_dir=base_dir)
     if not model_path.is_file():
         raise veh.error("model", f"no MJCF file at {model_path}")
     mjcf_xml, kind = _read_mjcf(model_path, veh)
     by_key = {p.key: p for p in kind.parameters.values()}
-    veh = Reader(top.raw("vehicle", {}), file, "vehicle", {"model", *by_key})
+    veh = Reader(
+        top.raw("vehicle", {}), file, "vehicle", {"model", *by_key, *section_keys(kind.corners)}
+    )
     base = dict(kind.defaults)
     for key, p in by_key.items():
         if veh.has(key):
             base[p.name] = _physical(veh, key, veh.number(key, positive=not p.signed), p)
+    chosen, component_values = read_corners(veh, kind.corners, base_dir)
+    base.update(component_values)
+    kind = composed_kind(kind.name, chosen)
 
     speed = top.number("speed", positive=True)
     if speed > 150:
@@ -173,17 +184,27 @@ def from_mapping(data: Any, *, file: str = "<memory>", base_dir: Path = Path()) 
     road = _road(top.raw("road"), file, base_dir) if top.has("road") else None
     if road is None:
         raise top.error("road", "missing")
-    road_keys = Reader(top.raw("road"), file, "road", SINE_KEYS | FILE_KEYS | ISO_KEYS)
+    road_keys = Reader(top.raw("road"), file, "road", SINE_KEYS | FILE_KEYS | ISO_KEYS | EVENT_KEYS)
     envelope = road_keys.number("envelope", 0.0, minimum=0.0)
     if envelope > MAX_ENVELOPE_M:
         raise road_keys.error(
             "envelope", f"{envelope:g} m is no tyre contact length (at most {MAX_ENVELOPE_M:g} m)"
+        )
+    if getattr(road, "needs_envelope", False) and not envelope:
+        raise road_keys.error(
+            "envelope", "a step has a vertical edge: give the tyre's contact length (m)"
         )
 
     design = _design(top.raw("design"), file, kind) if top.has("design") else None
     if not design:
         raise top.error("design", f"missing (name at least {', '.join(kind.required)} with bounds)")
     names = {g.name for g in design}
+    _complete_components(veh, kind, base, names)
+    for gene in design:
+        if kind.parameters[gene.name].field is None and gene.low < 0:
+            raise InputError(
+                f"must be at least 0, got {gene.low:g}", file=file, key=f"design.{gene.name}"
+            )
     for required in kind.required:
         if required not in names and required not in base:
             raise top.error("design", f"{required} is neither a gene nor a vehicle value")
@@ -215,6 +236,7 @@ def from_mapping(data: Any, *, file: str = "<memory>", base_dir: Path = Path()) 
         algorithm=algorithm,
         pareto=pareto,
         kind_name=kind.name,
+        components=chosen,
         mjcf_xml=mjcf_xml,
         raw=data,
     )
@@ -234,12 +256,48 @@ FILE_KEYS = {
     "envelope",
 }
 ISO_KEYS = {"kind", "class", "gd_n0", "length", "spacing", "seed", "band", "waviness", "envelope"}
+EVENT_KEYS = {"kind", "length", "background", "events", "envelope"}
+ALL_EVENT_KEYS = {"length", "depth", "height", "ramp"}
 MAX_ENVELOPE_M = 1.0  # a tyre's contact length is 0.1-0.3 m
 MAX_ROAD_SAMPLES = 20_000_000
 
 
 # beyond these a value is a typo or an attack, not a vehicle (SI units)
-PHYSICAL_LIMITS = {"N/m": 1e10, "N.s/m": 1e9, "kg": 1e6, "kg.m^2": 1e8, "m": 50.0}
+PHYSICAL_LIMITS = {
+    "N/m": 1e10,
+    "N.s/m": 1e9,
+    "kg": 1e6,
+    "kg.m^2": 1e8,
+    "m": 50.0,
+    "m/s": 100.0,
+    "-": 100.0,
+    "N/m^2": 1e13,
+    "N/m^3": 1e16,
+}
+
+
+def _complete_components(veh: Reader, kind: Kind, base: dict[str, float], genes: set[str]) -> None:
+    """Every component parameter a corner uses has a value or is a gene (the motion
+    ratio defaults to 1); a nonlinear damper replaces the corner's linear damping."""
+    for corner, spec in kind.fitted():
+        if spec.damper != "linear":
+            if corner.cs in genes:
+                raise InputError(
+                    f"the {spec.damper} damper replaces the linear damping {corner.cs}: "
+                    "not a gene here",
+                    file=veh.file,
+                    key=f"design.{corner.cs}",
+                )
+            base[corner.cs] = 0.0
+        for name in parameter_names(spec):
+            key = corner.prefix + name
+            if key in base or key in genes:
+                continue
+            if name == "motion_ratio":
+                base[key] = 1.0
+                continue
+            section, field = SECTION_OF[name]
+            raise veh.error(f"{corner.prefix}{section}.{field}", f"missing (or make {key} a gene)")
 
 
 def _physical(r: Reader, key: str, value: float, parameter: Parameter) -> float:
@@ -271,8 +329,10 @@ def _read_mjcf(path: Path, veh: Reader) -> tuple[str, Kind]:
 
 
 def _road(data: Any, file: str, base_dir: Path) -> Road:
-    head = Reader(data, file, "road", SINE_KEYS | FILE_KEYS | ISO_KEYS)
-    kind = head.choice("kind", ("sine", "file", "iso8608"))
+    head = Reader(data, file, "road", SINE_KEYS | FILE_KEYS | ISO_KEYS | EVENT_KEYS)
+    kind = head.choice("kind", ("sine", "file", "iso8608", "event"))
+    if kind == "event":
+        return _event_road(Reader(data, file, "road", EVENT_KEYS))
     if kind == "sine":
         r = Reader(data, file, "road", SINE_KEYS)
         return SineRoad(
@@ -305,6 +365,56 @@ def _road(data: Any, file: str, base_dir: Path) -> Road:
         channel=int(channel),
     )
     return ProfileRoad(profile=profile, source=str(road_path))
+
+
+EVENT_FIELDS = {
+    "cosine_dip": ("length", "depth"),
+    "half_sine": ("length", "height"),
+    "hump": ("length", "height"),
+    "flat_top": ("length", "height", "ramp"),
+    "pothole": ("length", "depth", "ramp"),
+    "step": ("height",),
+}
+
+
+def _event_road(r: Reader) -> EventRoad:
+    """Events (``road.events``: a list of mappings) on a flat road or on an ISO 8608
+    one (``road.background``: ``flat`` or an ``iso8608`` mapping)."""
+    length = r.number("length", positive=True)
+    background = None
+    raw = r.raw("background", "flat")
+    if raw != "flat":
+        if not isinstance(raw, dict) or raw.get("kind") != "iso8608":
+            raise r.error("background", "must be flat or a mapping with kind: iso8608")
+        bg = Reader(raw, r.file, r.sub("background"), ISO_KEYS - {"envelope"})
+        background = _iso_road(bg)
+        if background.length_m < length - 1e-9:
+            raise bg.error("length", f"{background.length_m:g} m is shorter than the road")
+    items = r.raw("events")
+    if not isinstance(items, list) or not items:
+        raise r.error("events", "must be a list of events (shape, start and its sizes)")
+    events = []
+    for i, item in enumerate(items):
+        e = Reader(item, r.file, f"road.events[{i}]", {"shape", "start", *ALL_EVENT_KEYS})
+        shape = e.choice("shape", SHAPES)
+        e = Reader(item, r.file, f"road.events[{i}]", {"shape", "start", *EVENT_FIELDS[shape]})
+        start = e.number("start", minimum=0.0)
+        size = {k: e.number(k, positive=True) for k in EVENT_FIELDS[shape]}
+        event_length = size.get("length", 0.0)
+        ramp = size.get("ramp", 0.0)
+        if ramp and 2 * ramp > event_length:
+            raise e.error("ramp", f"two ramps of {ramp:g} m do not fit in {event_length:g} m")
+        if start + event_length > length:
+            raise e.error("start", f"the event ends at {start + event_length:g} m, past the road")
+        height = size.get("height", 0.0) or -size.get("depth", 0.0)
+        events.append(Event(shape, start, event_length, height, ramp))
+    events.sort(key=lambda ev: ev.start_m)
+    for a, b in itertools.pairwise(events):
+        if b.start_m < a.end_m or (a.shape == "step" and b.start_m == a.start_m):
+            raise r.error("events", f"the events at {a.start_m:g} m and {b.start_m:g} m overlap")
+    names = ", ".join(f"{e.shape} at {e.start_m:g} m" for e in events)
+    under = background.source if background is not None else "flat"
+    return EventRoad(length, tuple(events), background, f"events ({names}) on {under}")
 
 
 def _iso_road(r: Reader) -> ProfileRoad:
@@ -558,7 +668,9 @@ def max_stable_timestep(scenario: Scenario) -> float:
     Uses the kind's linear model at every corner of the design bounds. MuJoCo's
     ``euler``/``implicit*`` integrators treat joint damping implicitly, so the
     limit is the symplectic-Euler bound 2/omega_max on the undamped
-    frequencies; ``rk4`` is explicit in everything: |lambda|_max dt < 2.78.
+    frequencies; ``rk4`` is explicit in everything: |lambda|_max dt < 2.78. A corner
+    with nonlinear components is taken at its stiffest: its damper's steepest slope
+    as the damping, its stiffer stop's rate added to the spring.
     """
     corners = [{}]
     for g in scenario.design:
@@ -568,6 +680,10 @@ def max_stable_timestep(scenario: Scenario) -> float:
     limit = math.inf
     for corner in corners:
         p = scenario.parameters(corner)
+        for place, chosen in kind.fitted():
+            fitted = Fitted(chosen, corner_values(place, p))
+            p[place.cs] = fitted.max_damping()
+            p[place.ks] = p[place.ks] + fitted.stop_rate()
         if scenario.simulation.integrator == "rk4":
             a, _ = kind.matrices(p)
             rate = float(np.max(np.abs(np.linalg.eigvals(a))))

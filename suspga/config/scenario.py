@@ -19,6 +19,18 @@ from suspga.ride.objectives import ObjectiveSpec
 from suspga.roads.profile import Road, RoadInput, road_input, samples_within, steps_for
 from suspga.vehicles import KINDS
 from suspga.vehicles.base import Kind
+from suspga.vehicles.components import CornerSpec, compose
+
+_COMPOSED: dict[tuple[str, tuple], Kind] = {}
+
+
+def composed_kind(name: str, components: tuple[tuple[str, CornerSpec], ...]) -> Kind:
+    """The kind ``name`` with ``components`` (one object per choice, kept)."""
+    key = (name, components)
+    if key not in _COMPOSED:
+        _COMPOSED[key] = compose(KINDS[name], components)
+    return _COMPOSED[key]
+
 
 MAX_POPULATION = 100_000
 MAX_GENERATIONS = 100_000
@@ -99,6 +111,8 @@ class Scenario:
         road_envelope_m: the tyres' contact length, m, over which they envelop the
             road (``road.envelope``; 0: point followers, as in the report).
         kind_name: the vehicle kind its MJCF declares (``vehicles.KINDS``).
+        components: the nonlinear components chosen per corner, (corner prefix,
+            :class:`~suspga.vehicles.components.CornerSpec`); empty: a linear car.
         mjcf_xml: the MJCF's text, read once: a pickled scenario (a Dask worker's)
             needs no file.
         raw: the YAML mapping as read.
@@ -119,13 +133,15 @@ class Scenario:
     pareto: ParetoSpec | None = None
     road_envelope_m: float = 0.0
     kind_name: str = "quarter_car"
+    components: tuple[tuple[str, CornerSpec], ...] = ()
     mjcf_xml: str = field(default="", repr=False)
     raw: Mapping[str, Any] = field(default_factory=dict, repr=False, compare=False)
 
     @property
     def kind(self) -> Kind:
-        """The vehicle kind (its MJCF's declaration, read once when loading)."""
-        return KINDS[self.kind_name]
+        """The vehicle kind (its MJCF's declaration, read once when loading), with the
+        scenario's nonlinear components (``vehicles.components.compose``)."""
+        return composed_kind(self.kind_name, self.components)
 
     @property
     def nstep(self) -> int:

@@ -19,6 +19,7 @@ enveloped input has continuous velocity and acceleration (docs/design.md).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Protocol
 
 import numpy as np
 
@@ -63,6 +64,16 @@ class SineRoad:
     length_m: float
     start: str = "sin"
 
+    @property
+    def sampling_m(self) -> float:
+        """Spacing that samples it as a profile (wavelength/100, at most 5 cm), m."""
+        return min(0.05, self.wavelength_m / 100.0)
+
+    @property
+    def finest_m(self) -> float:
+        """The shortest length it has (its wavelength), m."""
+        return self.wavelength_m
+
     def elevation(self, x_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Elevation (m) and slope dzg/dx (-) at distances ``x_m`` (any shape)."""
         k = 2.0 * np.pi / self.wavelength_m
@@ -104,7 +115,14 @@ class ProfileRoad:
         return zg, slope
 
 
-Road = SineRoad | ProfileRoad
+class Road(Protocol):
+    """What any road is (:class:`SineRoad`, :class:`ProfileRoad`,
+    ``roads.events.EventRoad``): a length and an elevation with its slope."""
+
+    @property
+    def length_m(self) -> float: ...
+
+    def elevation(self, x_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]: ...
 
 
 @dataclass(frozen=True)
@@ -243,7 +261,7 @@ def _fine_spacing(road: Road, envelope_m: float) -> float | None:
     """Sampling of an analytic road before enveloping (a profile keeps its samples)."""
     if isinstance(road, ProfileRoad):
         return None
-    return min(envelope_m / 50.0, road.wavelength_m / 1000.0)
+    return min(envelope_m / 50.0, road.finest_m / 1000.0)
 
 
 def samples_within(span: float, step: float) -> int:
@@ -259,7 +277,8 @@ def steps_for(length_m: float, *, speed_mps: float, timestep_s: float) -> int:
 
 
 def as_profile(road: Road, *, spacing_m: float | None = None) -> Profile:
-    """The road as a sampled profile (a sine road is sampled at wavelength/100, at most 5 cm).
+    """The road as a sampled profile (an analytic road at its ``sampling_m``: a sine
+    road's wavelength/100, at most 5 cm).
 
     Args:
         road: the road.
@@ -270,6 +289,6 @@ def as_profile(road: Road, *, spacing_m: float | None = None) -> Profile:
     """
     if isinstance(road, ProfileRoad):
         return road.profile
-    dx = spacing_m or min(0.05, road.wavelength_m / 100.0)
+    dx = spacing_m or road.sampling_m
     x = np.arange(samples_within(road.length_m, dx)) * dx
     return Profile(distance_m=x, elevation_m=road.elevation(x)[0])

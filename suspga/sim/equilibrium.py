@@ -19,18 +19,14 @@ class Equilibrium:
 
     Attributes:
         qpos: (nq,) joint positions at rest.
-        tire_forces_n: (ntyre,) static load of each tyre actuator, N.
+        actuator_forces_n: (nu,) each actuator's force at rest, N: a tyre's is its
+            static load (a damper segment's is 0).
         state: (nstate,) the full physics state at rest (``mjSTATE_FULLPHYSICS``).
     """
 
     qpos: np.ndarray
-    tire_forces_n: np.ndarray
+    actuator_forces_n: np.ndarray
     state: np.ndarray
-
-    @property
-    def tire_force_n(self) -> float:
-        """Total static tyre load, N (the quarter car's one tyre)."""
-        return float(np.sum(self.tire_forces_n))
 
 
 def static_equilibrium(
@@ -81,5 +77,4 @@ def static_equilibrium(
     qacc(q)
     state = np.empty(mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_FULLPHYSICS))
     mujoco.mj_getState(model, data, state, mujoco.mjtState.mjSTATE_FULLPHYSICS)
-    # every actuator of a suspga vehicle is a tyre
-    return Equilibrium(qpos=q.copy(), tire_forces_n=data.actuator_force.copy(), state=state)
+    return Equilibrium(qpos=q.copy(), actuator_forces_n=data.actuator_force.copy(), state=state)

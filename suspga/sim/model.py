@@ -16,6 +16,7 @@ import mujoco
 
 from suspga.config.scenario import Scenario
 from suspga.errors import InputError
+from suspga.vehicles import components
 from suspga.vehicles.base import Kind
 
 INTEGRATORS = {
@@ -43,7 +44,7 @@ def build_model(
         InputError: the MJCF does not compile (``vehicle.model``).
     """
     try:
-        model_spec = mujoco.MjSpec.from_string(scen.mjcf_xml)
+        model_spec = vehicle_spec(scen)
         model = model_spec.compile()
     except ValueError as exc:
         first = str(exc).strip().splitlines()[0] if str(exc).strip() else "does not compile"
@@ -60,8 +61,36 @@ def build_model(
             file=scen.source,
             key="vehicle.model",
         ) from None
+    for corner, chosen in scen.kind.fitted():
+        try:
+            components.verify(model, corner, chosen, scen.parameters())
+        except ValueError as exc:
+            raise InputError(str(exc), file=scen.source, key="vehicle.damper") from None
     write_parameters(model, scen.kind, scen.parameters(design))
     return (model, model_spec) if spec else model
+
+
+def vehicle_spec(scen: Scenario) -> mujoco.MjSpec:
+    """The scenario's MJCF as a spec, with its nonlinear components added
+    (``vehicles.components``: damper actuators, stop tendons, the tyre's force
+    range) and, on each such corner, sensors of its suspension's velocity and its
+    tyre's force; a scenario without components gets its MJCF as written."""
+    model_spec = mujoco.MjSpec.from_string(scen.mjcf_xml)
+    for corner, chosen in scen.kind.fitted():
+        components.add_to_spec(model_spec, corner, chosen, scen.parameters())
+        model_spec.add_sensor(
+            name=corner.velocity_sensor,
+            type=mujoco.mjtSensor.mjSENS_JOINTVEL,
+            objtype=mujoco.mjtObj.mjOBJ_JOINT,
+            objname=corner.joint,
+        )
+        model_spec.add_sensor(
+            name=corner.tyre_sensor,
+            type=mujoco.mjtSensor.mjSENS_ACTUATORFRC,
+            objtype=mujoco.mjtObj.mjOBJ_ACTUATOR,
+            objname=corner.tyre,
+        )
+    return model_spec
 
 
 def check_model(scen: Scenario) -> None:
@@ -117,15 +146,21 @@ def write_copies(
             parameter.write(model, float(value), prefix)
     if structure_changed:  # derived inertias depend on body masses and positions
         mujoco.mj_setConst(model, scratch if scratch is not None else mujoco.MjData(model))
+    for corner, chosen in kind.fitted():
+        for prefix, copy_values in values.items():
+            components.write(model, corner, chosen, copy_values, prefix)
     if kind.rest is not None:
         for prefix in values:
             kind.rest(model, prefix)
 
 
 def read_parameters(model: mujoco.MjModel, kind: Kind, prefix: str = "") -> dict[str, float]:
-    """All of the kind's parameters in a compiled model (of the copy named by ``prefix``
-    in a packed one), name -> SI value."""
-    return {name: p.read(model, prefix) for name, p in kind.parameters.items()}
+    """The kind's parameters that one model cell holds (all but the component
+    parameters), read from a compiled model (of the copy named by ``prefix`` in a
+    packed one), name -> SI value."""
+    return {
+        name: p.read(model, prefix) for name, p in kind.parameters.items() if p.field is not None
+    }
 
 
 def copy_prefix(i: int) -> str:
@@ -150,11 +185,11 @@ def build_pack(scen: Scenario, copies: int) -> mujoco.MjModel:
     single = build_model(scen)
     try:
         parent = mujoco.MjSpec()
-        first = mujoco.MjSpec.from_string(scen.mjcf_xml)
+        first = vehicle_spec(scen)
         for field in ("timestep", "integrator", "gravity", "disableflags", "enableflags"):
             setattr(parent.option, field, getattr(first.option, field))
         for i in range(copies):
-            child = mujoco.MjSpec.from_string(scen.mjcf_xml)
+            child = vehicle_spec(scen)
             parent.attach(child, prefix=copy_prefix(i), frame=parent.worldbody.add_frame())
         packed = parent.compile()
     except ValueError as exc:
@@ -261,3 +296,9 @@ def _exact_numbers(root: ET.Element, spec: mujoco.MjSpec) -> None:
         if a is not None:
             _rewrite(element, "gainprm", a.gainprm)
             _rewrite(element, "biasprm", a.biasprm)
+            _rewrite(element, "forcerange", a.forcerange)
+    for element in root.iter("fixed"):
+        t = spec.tendon(element.get("name")) if element.get("name") else None
+        if t is not None:
+            _rewrite(element, "stiffness", t.stiffness)
+            _rewrite(element, "springlength", t.springlength)

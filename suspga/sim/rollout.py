@@ -103,6 +103,8 @@ class BatchSimulator:
         self._pool = mj_rollout.Rollout(nthread=self.nthread)
         self._pool.__enter__()
         self._base = read_parameters(model, kind)
+        # the road actuators' columns; any other actuator (a damper segment) gets none
+        self._tyre_ids = [model.actuator(t.actuator).id for t in kind.tyres]
 
     def __enter__(self) -> BatchSimulator:
         return self
@@ -197,7 +199,7 @@ class BatchSimulator:
         the designs without an equilibrium (run from the model's reset state)."""
         n = len(full)
         x0 = np.empty((n, self.nstate))
-        static_force = np.empty((n, self.model.nu))
+        static_force = np.empty((n, len(self._tyre_ids)))
         singular = []
         for i, values in enumerate(full):
             m = models[i % len(models)]
@@ -210,7 +212,7 @@ class BatchSimulator:
                 static_force[i] = np.nan
                 continue
             x0[i] = eq.state
-            static_force[i] = eq.tire_forces_n
+            static_force[i] = eq.actuator_forces_n[self._tyre_ids]
         return x0, static_force, singular
 
     def _record_unpacked(
@@ -332,8 +334,10 @@ class BatchSimulator:
         return models[:npack], datas
 
     def _controls(self, full: Sequence[Mapping[str, float]]) -> np.ndarray:
-        """Tyre controls (n or 1, nstep + 1, nu) that replay the road under every tyre,
-        ctrl = kt*zg + ct*d(zg)/dt (N); the extra step beyond the road holds the last."""
+        """Controls (n or 1, nstep + 1, nu) that replay the road under every tyre,
+        ctrl = kt*zg + ct*d(zg)/dt (N), and 0 for any other actuator (a damper
+        segment's force does not depend on it); the extra step beyond the road
+        holds the last."""
         columns = []
         for tyre in self.kind.tyres:
             rows = {(d[tyre.kt], d[tyre.ct], tyre.behind(d)) for d in full}
@@ -350,7 +354,12 @@ class BatchSimulator:
             column[:, -1] = column[:, -2]
             columns.append(column)
         rows = max(len(c) for c in columns)
-        return np.stack([np.broadcast_to(c, (rows, self.nrecord)) for c in columns], axis=-1)
+        if self.model.nu == len(columns):  # tyres only, in actuator order
+            return np.stack([np.broadcast_to(c, (rows, self.nrecord)) for c in columns], axis=-1)
+        ctrl = np.zeros((rows, self.nrecord, self.model.nu))
+        for a, column in zip(self._tyre_ids, columns, strict=True):
+            ctrl[:, :, a] = column
+        return ctrl
 
     def _road_at(self, behind_m: float) -> RoadInput:
         if behind_m not in self._delayed:

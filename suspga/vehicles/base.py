@@ -39,7 +39,9 @@ class Parameter:
         key: the scenario ``vehicle:`` key that sets its base value.
         unit: SI unit.
         description: what it is.
-        field: finds the value's cell in a compiled model by element name.
+        field: finds the value's cell in a compiled model by element name; None for
+            a component parameter (``vehicles.components``), which its corner's
+            writer turns into several cells.
         sign: the cell holds ``sign * value`` (a tyre's bias parameters are negated).
         structural: changing it changes derived model constants (masses, inertias,
             positions): the simulator recomputes them after writing it.
@@ -50,16 +52,20 @@ class Parameter:
     key: str
     unit: str
     description: str
-    field: Field
+    field: Field | None
     sign: float = 1.0
     structural: bool = False
     signed: bool = False
 
     def read(self, model: Model, prefix: str = "") -> float:
+        if self.field is None:
+            raise ValueError(f"{self.name} is a component parameter: no one model cell holds it")
         array, index = self.field(model, prefix)
         return float(self.sign * array[index])
 
     def write(self, model: Model, value: float, prefix: str = "") -> None:
+        if self.field is None:
+            return  # written by its corner (``components.write``)
         array, index = self.field(model, prefix)
         array[index] = self.sign * value
 
@@ -327,6 +333,10 @@ class Kind:
         population_axes: two metrics for the report's Fig. 5 scatter, or None.
         comparison: gene -> value of the report's "harder" design, drawn beside the
             optimum (its "softer" one mirrors it), or None.
+        corners: where nonlinear components can attach
+            (:class:`~suspga.vehicles.components.Corner`, one per suspension).
+        components: the scenario's nonlinear choices, (corner prefix, ``CornerSpec``)
+            pairs; empty for the linear kind (``components.compose`` fills it).
     """
 
     name: str
@@ -350,6 +360,14 @@ class Kind:
     rest: Callable[[Model, str], None] | None = None
     population_axes: tuple[str, str] | None = None
     comparison: Mapping[str, float] | None = None
+    corners: tuple[Any, ...] = ()
+    components: tuple[tuple[str, Any], ...] = ()
+
+    def fitted(self) -> tuple[tuple[Any, Any], ...]:
+        """The corners that carry nonlinear components, with their choice: ((
+        :class:`~suspga.vehicles.components.Corner`, its ``CornerSpec``), ...)."""
+        chosen = dict(self.components)
+        return tuple((c, chosen[c.prefix]) for c in self.corners if c.prefix in chosen)
 
     def check(self, model: Model) -> None:
         """Raises KeyError naming the first element or sensor the model lacks."""

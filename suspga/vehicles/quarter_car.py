@@ -37,6 +37,7 @@ from suspga.vehicles.base import (
     linear_run,
     registry,
 )
+from suspga.vehicles.components import Corner, static_weight
 
 PARAMETERS = registry(
     Parameter(
@@ -85,6 +86,10 @@ class QuarterCarResponses(BatchRows):
         tire_force_n: tyre force change from the static load, N.
         static_tire_force_n: (n,) static tyre load, N.
         failure: per design, ``None`` or why its rollout is not usable.
+        susp_velocity_mps: suspension extension rate, m/s, when the model records it
+            (a scenario with nonlinear components), else None.
+        tire_load_n: total tyre force at each sample time (the tyre actuator's), N,
+            when the model records it (as ``susp_velocity_mps``), else None.
     """
 
     time_s: np.ndarray
@@ -96,6 +101,8 @@ class QuarterCarResponses(BatchRows):
     tire_force_n: np.ndarray
     static_tire_force_n: np.ndarray
     failure: tuple[str | None, ...]
+    susp_velocity_mps: np.ndarray | None = None
+    tire_load_n: np.ndarray | None = None
 
 
 def extract(r: Readout) -> QuarterCarResponses:
@@ -115,7 +122,17 @@ def extract(r: Readout) -> QuarterCarResponses:
         tire_force_n=mass[:, None] * r.rate("car_vel", 2),
         static_tire_force_n=static,
         failure=r.failure,
+        susp_velocity_mps=r.value("susp_vel") if "susp_vel" in r.slices else None,
+        tire_load_n=r.value("tire_load") if "tire_load" in r.slices else None,
     )
+
+
+def corner_responses(r: QuarterCarResponses) -> tuple[np.ndarray, ...]:
+    """The one corner's travel, its rate, total tyre force and static load."""
+    return r.susp_travel_m, r.susp_velocity_mps, r.tire_load_n, r.static_tire_force_n
+
+
+CORNERS = (Corner("", "suspension", "tire", "ks", "cs", static_weight("ms"), corner_responses),)
 
 
 def body_frequencies_hz(
@@ -297,4 +314,5 @@ KIND = Kind(
     rig=rig,
     population_axes=("max_abs_body_accel", "mean_abs_body_disp"),
     comparison=HARDER,
+    corners=CORNERS,
 )

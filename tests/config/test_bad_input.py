@@ -12,7 +12,7 @@ import pytest
 import yaml
 
 from suspga.cli import main
-from tests.conftest import ROOT, sine_mapping, write_scenario
+from tests.conftest import ROOT, pothole_mapping, sine_mapping, write_scenario
 
 GOOD_ROAD = "0 0\n1 0.001\n2 0.002\n3 0.0\n4 -0.001\n" + "".join(
     f"{x} 0.0\n" for x in range(5, 400)
@@ -25,6 +25,11 @@ def run_cli(argv: list[str]) -> tuple[int, str, str]:
     return status, out.getvalue(), err.getvalue()
 
 
+def damper_table(tmp_path: Path, text: str) -> dict:
+    (tmp_path / "dyno.csv").write_text(text)
+    return pothole_mapping(damper={"kind": "table", "path": "dyno.csv"})
+
+
 def file_road(tmp_path: Path, text: str, name: str = "road.txt") -> dict:
     (tmp_path / name).write_text(text)
     return sine_mapping(road={"kind": "file", "path": name})
@@ -32,10 +37,120 @@ def file_road(tmp_path: Path, text: str, name: str = "road.txt") -> dict:
 
 SCENARIO_CASES = {
     # name: (mapping, words expected in the message)
+    "damper table unsorted": (
+        lambda p: damper_table(p, "-1,-900\n0.5,500\n0,0\n1,900\n"),
+        ["vehicle.damper.path", "dyno.csv", "not sorted"],
+    ),
+    "damper table repeated velocity": (
+        lambda p: damper_table(p, "-1,-900\n0,0\n0.5,500\n0.5,600\n"),
+        ["vehicle.damper.path", "0.5 m/s is repeated"],
+    ),
+    "damper table non-finite": (
+        lambda p: damper_table(p, "-1,-900\n0,0\n1,nan\n"),
+        ["vehicle.damper.path", "non-finite"],
+    ),
+    "damper table one point": (
+        lambda p: damper_table(p, "velocity,force\n0,0\n"),
+        ["vehicle.damper.path", "at least 2"],
+    ),
+    "damper table wrong sign": (
+        lambda p: damper_table(p, "-1,900\n0,0\n1,900\n"),
+        ["vehicle.damper.path", "pushes along the motion"],
+    ),
+    "damper table falling": (
+        lambda p: damper_table(p, "-1,-900\n0,0\n0.5,1000\n1,900\n"),
+        ["vehicle.damper.path", "falls"],
+    ),
+    "damper table one-sided": (
+        lambda p: damper_table(p, "0,0\n0.5,500\n1,900\n"),
+        ["vehicle.damper.path", "span compression"],
+    ),
+    "damper table missing file": (
+        lambda p: pothole_mapping(damper={"kind": "table", "path": "none.csv"}),
+        ["vehicle.damper.path", "no such file"],
+    ),
+    "negative stop clearance": (
+        lambda p: pothole_mapping(bump_stop={"clearance": -0.01, "stiffness": 1e5}),
+        ["vehicle.bump_stop.clearance", "at least 0"],
+    ),
+    "negative clearance bound": (
+        lambda p: {
+            **pothole_mapping(),
+            "design": {"ks": [15000, 60000], "rebound_stop_clearance": [-0.01, 0.05]},
+        },
+        ["design.rebound_stop_clearance", "at least 0"],
+    ),
+    "linear damping with a bilinear damper": (
+        lambda p: {**pothole_mapping(), "design": {"ks": [15000, 60000], "cs": [1000, 5000]}},
+        ["design.cs", "replaces the linear damping"],
+    ),
+    "bilinear damper slope missing": (
+        lambda p: pothole_mapping(
+            damper={
+                "kind": "bilinear",
+                "bump_low": 1,
+                "bump_high": 1,
+                "rebound_low": 1,
+                "rebound_high": 1,
+            }
+        ),
+        ["vehicle.damper.knee", "missing"],
+    ),
+    "component gene without the component": (
+        lambda p: sine_mapping(design={"ks": [4e4, 1.7e5], "cs": [1e4, 1.4e5], "bump_low": [1, 2]}),
+        ["design.bump_low", "unknown key"],
+    ),
+    "events overlap": (
+        lambda p: {
+            **pothole_mapping(),
+            "road": {
+                "kind": "event",
+                "length": 30.0,
+                "events": [
+                    {"shape": "hump", "start": 5.0, "length": 3.0, "height": 0.07},
+                    {"shape": "cosine_dip", "start": 7.0, "length": 0.8, "depth": 0.05},
+                ],
+            },
+        },
+        ["road.events", "overlap"],
+    ),
+    "event past the road": (
+        lambda p: {
+            **pothole_mapping(),
+            "road": {
+                "kind": "event",
+                "length": 10.0,
+                "events": [{"shape": "hump", "start": 9.0, "length": 3.0, "height": 0.07}],
+            },
+        },
+        ["road.events[0].start", "past the road"],
+    ),
+    "step without envelope": (
+        lambda p: {
+            **pothole_mapping(),
+            "road": {
+                "kind": "event",
+                "length": 10.0,
+                "events": [{"shape": "step", "start": 5.0, "height": 0.1}],
+            },
+        },
+        ["road.envelope", "vertical edge"],
+    ),
+    "event unknown shape": (
+        lambda p: {
+            **pothole_mapping(),
+            "road": {
+                "kind": "event",
+                "length": 10.0,
+                "events": [{"shape": "crater", "start": 5.0, "length": 1.0}],
+            },
+        },
+        ["road.events[0].shape", "must be one of"],
+    ),
     "unknown top key": (lambda p: {**sine_mapping(), "sped": 3}, ["sped", "unknown key"]),
     "unknown nested key": (
-        lambda p: sine_mapping(vehicle__spring=1),
-        ["vehicle.spring", "unknown key"],
+        lambda p: sine_mapping(vehicle__spring_rate=1),
+        ["vehicle.spring_rate", "unknown key"],
     ),
     "wrong type": (lambda p: sine_mapping(speed="fast"), ["speed", "must be a number"]),
     "wrong type list": (

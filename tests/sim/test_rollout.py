@@ -90,7 +90,7 @@ def test_static_equilibrium_matches_hand_solution():
     wheel = -(p["ms"] + p["mus"]) * g / p["kt"]
     spring = -p["ms"] * g / p["ks"]
     np.testing.assert_allclose(eq.qpos, [wheel, spring], rtol=1e-9)
-    assert eq.tire_force_n == pytest.approx((p["ms"] + p["mus"]) * g, rel=1e-9)
+    assert eq.actuator_forces_n.sum() == pytest.approx((p["ms"] + p["mus"]) * g, rel=1e-9)
 
 
 def test_mass_parameters_are_written_with_derived_quantities():
@@ -98,7 +98,7 @@ def test_mass_parameters_are_written_with_derived_quantities():
     model = build_model(scen)
     write_parameters(model, scen.kind, {"ms": 1000.0, "mus": 40.0})
     eq = static_equilibrium(model)
-    assert eq.tire_force_n == pytest.approx(1040.0 * 9.81, rel=1e-9)
+    assert eq.actuator_forces_n.sum() == pytest.approx(1040.0 * 9.81, rel=1e-9)
     assert read_parameters(model, scen.kind)["ms"] == 1000.0
 
 
@@ -149,4 +149,4 @@ def test_equilibrium_on_reused_scratch_data_equals_a_fresh_one(mapping):
     fresh = static_equilibrium(model)
     reused = static_equilibrium(model, scratch)
     np.testing.assert_array_equal(reused.state, fresh.state)
-    np.testing.assert_array_equal(reused.tire_forces_n, fresh.tire_forces_n)
+    np.testing.assert_array_equal(reused.actuator_forces_n, fresh.actuator_forces_n)

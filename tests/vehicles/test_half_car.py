@@ -168,9 +168,9 @@ def test_rest_is_level_at_design_ride_height():
     p = scen.parameters()
     g = 9.81
     total = (p["ms"] + p["mus_f"] + p["mus_r"]) * g
-    assert eq.tire_forces_n.sum() == pytest.approx(total, rel=1e-9)
+    assert eq.actuator_forces_n.sum() == pytest.approx(total, rel=1e-9)
     front = (p["ms"] * p["b"] / (p["a"] + p["b"]) + p["mus_f"]) * g
-    assert eq.tire_forces_n[0] == pytest.approx(front, rel=1e-9)
+    assert eq.actuator_forces_n[0] == pytest.approx(front, rel=1e-9)
 
 
 @pytest.mark.parametrize(

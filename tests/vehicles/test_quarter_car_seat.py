@@ -99,7 +99,9 @@ def test_rest_matches_the_hand_solution():
     suspension = -(p["ms"] + p["m_seat"]) * g / p["ks"]
     cushion = -p["m_seat"] * g / p["ks_seat"]
     np.testing.assert_allclose(eq.qpos, [wheel, suspension, cushion], rtol=1e-9)
-    assert eq.tire_force_n == pytest.approx((p["ms"] + p["mus"] + p["m_seat"]) * g, rel=1e-9)
+    assert eq.actuator_forces_n.sum() == pytest.approx(
+        (p["ms"] + p["mus"] + p["m_seat"]) * g, rel=1e-9
+    )
 
 
 def test_modes_equal_the_linearised_mujoco_model():

@@ -1,0 +1,195 @@
+"""Reading a vehicle's nonlinear components from its scenario (``vehicle.damper``,
+``vehicle.spring``, ``vehicle.bump_stop``, ``vehicle.rebound_stop``, ``vehicle.tire``;
+on a kind with several corners each section name takes the corner's prefix:
+``vehicle.front_damper``) and any damper table file they name.
+
+Each section's numbers become parameter values (``bump_low``, ``front_rebound_low``,
+``bump_stop_clearance``...), so every one of them can also be a gene. Problems raise
+:class:`~suspga.errors.InputError` naming the file and key.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from suspga.config.yaml_reader import Reader
+from suspga.errors import InputError
+from suspga.vehicles.components import (
+    BILINEAR,
+    DAMPER_KINDS,
+    SPRING_KINDS,
+    CornerSpec,
+    DamperCurve,
+)
+
+SECTIONS = ("damper", "spring", "bump_stop", "rebound_stop", "tire")
+# component parameter -> (its section, its key there)
+SECTION_OF = {
+    **{name: ("damper", name) for name in (*BILINEAR, "motion_ratio")},
+    "spring_k2": ("spring", "k2"),
+    "spring_k3": ("spring", "k3"),
+    **{
+        f"{stop}_{key}": (stop, key)
+        for stop in ("bump_stop", "rebound_stop")
+        for key in ("clearance", "stiffness")
+    },
+}
+MAX_TABLE_BYTES = 1024 * 1024
+MAX_TABLE_POINTS = 10_000
+
+
+def section_keys(corners: tuple[Any, ...]) -> set[str]:
+    """Every ``vehicle:`` key the components of a kind's corners may use."""
+    return {c.prefix + s for c in corners for s in SECTIONS}
+
+
+def read_corners(
+    veh: Reader, corners: tuple[Any, ...], base_dir: Path
+) -> tuple[tuple[tuple[str, CornerSpec], ...], dict[str, float]]:
+    """The components chosen for each corner and the parameter values their sections
+    give (name with the corner's prefix -> SI value)."""
+    chosen: list[tuple[str, CornerSpec]] = []
+    values: dict[str, float] = {}
+    for corner in corners:
+        spec, corner_values = _corner(veh, corner.prefix, base_dir)
+        if spec.nonlinear:
+            chosen.append((corner.prefix, spec))
+        values.update({corner.prefix + k: v for k, v in corner_values.items()})
+    return tuple(chosen), values
+
+
+def _section(veh: Reader, key: str, allowed: set[str]) -> Reader | None:
+    return Reader(veh.raw(key), veh.file, veh.sub(key), allowed) if veh.has(key) else None
+
+
+def _corner(veh: Reader, prefix: str, base_dir: Path) -> tuple[CornerSpec, dict[str, float]]:
+    values: dict[str, float] = {}
+    damper, table, source = "linear", None, ""
+    r = _section(veh, prefix + "damper", {"kind", *BILINEAR, "path", "motion_ratio"})
+    if r is not None:
+        damper = r.choice("kind", DAMPER_KINDS)
+        allowed = {"linear": {"kind"}, "bilinear": {"kind", *BILINEAR, "motion_ratio"}}.get(
+            damper, {"kind", "path", "motion_ratio"}
+        )
+        r = Reader(r.data, r.file, r.key, allowed)
+        for key in BILINEAR if damper == "bilinear" else ():
+            if r.has(key):
+                values[key] = r.number(key, positive=True)
+        if damper != "linear" and r.has("motion_ratio"):
+            values["motion_ratio"] = r.number("motion_ratio", positive=True)
+        if damper == "table":
+            path = (base_dir / r.string("path")).resolve()
+            source = str(path)
+            curve = read_damper_table(path, file=r.file, key=r.sub("path"))
+            table = (tuple(curve.velocity_mps.tolist()), tuple(curve.force_n.tolist()))
+    spring = "linear"
+    r = _section(veh, prefix + "spring", {"kind", "k2", "k3"})
+    if r is not None:
+        spring = r.choice("kind", SPRING_KINDS)
+        for key in ("k2", "k3"):
+            if r.has(key):
+                if spring != "progressive":
+                    raise r.error(key, "only for kind: progressive")
+                values["spring_" + key] = r.number(key, minimum=0.0)
+    stops = {}
+    for stop in ("bump_stop", "rebound_stop"):
+        r = _section(veh, prefix + stop, {"clearance", "stiffness"})
+        stops[stop] = r is not None
+        if r is not None:
+            if r.has("clearance"):
+                clearance = r.number("clearance")
+                if clearance < 0:
+                    raise r.error(
+                        "clearance", f"must be at least 0 m from ride height, got {clearance:g}"
+                    )
+                values[stop + "_clearance"] = clearance
+            if r.has("stiffness"):
+                values[stop + "_stiffness"] = r.number("stiffness", positive=True)
+    r = _section(veh, prefix + "tire", {"lift_off"})
+    lift_off = r.flag("lift_off", False) if r is not None else False
+    spec = CornerSpec(
+        damper=damper,
+        table=table,
+        table_source=source,
+        spring=spring,
+        bump_stop=stops["bump_stop"],
+        rebound_stop=stops["rebound_stop"],
+        lift_off=lift_off,
+    )
+    return spec, values
+
+
+def read_damper_table(path: Path, *, file: str, key: str) -> DamperCurve:
+    """A damper-dyno export: two columns, velocity (m/s) and force (N), both positive in
+    extension; ``#`` comments and one header line allowed, commas or whitespace.
+
+    The curve must pass through 0 (inserted by interpolation if no row has v = 0),
+    span both compression and extension, and resist its motion everywhere with a
+    force that never falls as the velocity rises.
+
+    Raises:
+        InputError: naming the scenario ``file``, ``key`` and the table's problem.
+    """
+
+    def fail(problem: str) -> InputError:
+        return InputError(f"damper table {path.name}: {problem}", file=file, key=key)
+
+    if not path.is_file():
+        raise fail("no such file")
+    if path.stat().st_size > MAX_TABLE_BYTES:
+        raise fail(f"larger than {MAX_TABLE_BYTES} bytes")
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise fail(f"cannot read it ({exc})") from None
+    rows: list[tuple[float, float]] = []
+    for number, line in enumerate(text.splitlines(), start=1):
+        fields = line.split("#")[0].replace(",", " ").split()
+        if not fields:
+            continue
+        try:
+            values = [float(f) for f in fields]
+        except ValueError:
+            if rows or number > 3:
+                raise fail(f"line {number} is not two numbers: {line.strip()[:60]!r}") from None
+            continue  # a header
+        if len(values) != 2:
+            raise fail(f"line {number} has {len(values)} columns, not 2 (velocity, force)")
+        if not all(math.isfinite(v) for v in values):
+            raise fail(f"line {number} has a non-finite value")
+        rows.append((values[0], values[1]))
+    if len(rows) < 2:
+        raise fail(f"{len(rows)} point(s): a curve needs at least 2")
+    if len(rows) > MAX_TABLE_POINTS:
+        raise fail(f"{len(rows)} points exceed the limit {MAX_TABLE_POINTS}")
+    v = np.array([r[0] for r in rows])
+    f = np.array([r[1] for r in rows])
+    steps = np.diff(v)
+    if np.any(steps == 0):
+        raise fail(f"velocity {v[1:][steps == 0][0]:g} m/s is repeated")
+    if np.any(steps < 0):
+        raise fail("velocities are not sorted (they must rise row by row)")
+    if not (v[0] < 0 < v[-1]):
+        raise fail("must span compression (v < 0) and extension (v > 0)")
+    wrong = f * v < 0
+    if wrong.any():
+        i = int(np.flatnonzero(wrong)[0])
+        raise fail(
+            f"force {f[i]:g} N at {v[i]:g} m/s pushes along the motion "
+            "(a damper's force has its velocity's sign)"
+        )
+    if np.any(np.diff(f) < 0):
+        raise fail("force falls as the velocity rises (the curve must not decrease)")
+    if 0.0 not in v:
+        i = int(np.searchsorted(v, 0.0))
+        f0 = f[i - 1] + (0.0 - v[i - 1]) * (f[i] - f[i - 1]) / (v[i] - v[i - 1])
+        if abs(f0) > 1e-9 * max(abs(f[0]), abs(f[-1])):
+            raise fail(f"force at rest interpolates to {f0:g} N, not 0")
+        v, f = np.insert(v, i, 0.0), np.insert(f, i, 0.0)
+    elif f[v == 0.0][0] != 0.0:
+        raise fail(f"force at v = 0 is {f[v == 0.0][0]:g} N, not 0")
+    return DamperCurve(v, f)

@@ -1,0 +1,506 @@
+"""Nonlinear suspension components: damper curves, progressive springs, bump and
+rebound stops and a tyre that cannot pull, built natively in MuJoCo (no callbacks).
+
+A *corner* is one suspension (a joint whose coordinate is the suspension extension,
+positive when the body rises from the wheel) over one tyre actuator. Its components
+are chosen in the scenario; each linear setting adds nothing to the MJCF, so a
+scenario without components compiles exactly today's model. How each part is made
+(REFERENCE.md, "Nonlinear components in MuJoCo"):
+
+- **damper curve** (bilinear with a knee, or a force-velocity table): the joint's
+  linear damping is replaced by a sum of affine ``general`` actuators on the joint,
+  each clamped by its ``forcerange`` (MuJoCo clamps after gain and bias), one per
+  segment of the piecewise-linear curve: ``clip(b0 + b2*v, lo, hi)``. Every ``b2`` is
+  <= 0: a positive one on an actuator with zero gain would be read by the compiler as
+  a damping *ratio* and replaced (:func:`verify` fails loudly if any written value
+  differs from the compiled one).
+- **progressive spring**: the joint's polynomial stiffness (``jnt_stiffnesspoly``).
+- **stops**: fixed tendons on the joint with a two-value ``springlength`` (a dead
+  band: no force inside it, a spring outside), placed per design around the static
+  ride height.
+- **lift-off tyre**: the tyre actuator's ``forcerange = [0, inf]``: its total force,
+  damping included, never pulls the wheel down.
+
+Sign conventions: damper tables are dyno curves, force (N) against damper velocity
+(m/s), both positive in extension (rebound); a damper resists its motion, so its force
+has the sign of its velocity. Travel and clearances are measured from static ride
+height. Arrays are numpy, SI units.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import numpy as np
+
+from suspga.ride import statistics as st
+from suspga.vehicles.base import GRAVITY_MPS2, Parameter
+
+BAND_M = 1e3  # the far edge of a one-sided stop's dead band: never reached
+DAMPER_KINDS = ("linear", "bilinear", "table")
+SPRING_KINDS = ("linear", "progressive")
+
+
+@dataclass(frozen=True)
+class DamperCurve:
+    """A damper's force against its velocity, piecewise linear, extended linearly
+    beyond its end points.
+
+    Attributes:
+        velocity_mps: (n,) strictly increasing velocities with 0 among them, m/s
+            (+ = extension).
+        force_n: (n,) forces, N, with the sign of the velocity (0 at 0).
+    """
+
+    velocity_mps: np.ndarray
+    force_n: np.ndarray
+
+    def force(self, v: np.ndarray) -> np.ndarray:
+        """Force (N) at velocities ``v`` (m/s, any shape)."""
+        x, f = self.velocity_mps, self.force_n
+        v = np.asarray(v, dtype=float)
+        inner = np.interp(v, x, f)
+        low = f[0] + (v - x[0]) * (f[1] - f[0]) / (x[1] - x[0])
+        high = f[-1] + (v - x[-1]) * (f[-1] - f[-2]) / (x[-1] - x[-2])
+        return np.where(v < x[0], low, np.where(v > x[-1], high, inner))
+
+    def at_wheel(self, motion_ratio: float) -> DamperCurve:
+        """The curve seen at the wheel for a damper moving ``motion_ratio`` times the
+        wheel: v_damper = r v_wheel, F_wheel = r F_damper."""
+        if motion_ratio == 1.0:
+            return self
+        return DamperCurve(self.velocity_mps / motion_ratio, self.force_n * motion_ratio)
+
+    def terms(self) -> list[tuple[float, float, float, float]]:
+        """The clamped affine actuators whose sum is the joint force -F(v): per segment
+        (b0, b2, lo, hi) with force ``clip(b0 + b2*v, lo, hi)`` and b2 <= 0."""
+        x, f = self.velocity_mps, self.force_n
+        zero = int(np.flatnonzero(x == 0.0)[0])
+        out = []
+        for i in range(len(x) - 1):
+            slope = (f[i + 1] - f[i]) / (x[i + 1] - x[i])  # >= 0 for a damper
+            if i >= zero:  # extension side: 0 below x[i], saturating at x[i+1]
+                lo = -np.inf if i == len(x) - 2 else -slope * (x[i + 1] - x[i])
+                out.append((slope * x[i], -slope, lo, 0.0))
+            else:  # compression side: 0 above x[i+1], saturating below x[i]
+                hi = np.inf if i == 0 else slope * (x[i + 1] - x[i])
+                out.append((slope * x[i + 1], -slope, 0.0, hi))
+        return out
+
+
+def bilinear(
+    bump_low: float, bump_high: float, rebound_low: float, rebound_high: float, knee: float
+) -> DamperCurve:
+    """The asymmetric two-slope damper: |F| = c_low |v| up to the knee, c_low knee +
+    c_high (|v| - knee) beyond, bump (compression) and rebound slopes apart (N.s/m;
+    knee in m/s)."""
+    v = np.array([-2 * knee, -knee, 0.0, knee, 2 * knee])
+    f = np.array(
+        [
+            -(bump_low + bump_high) * knee,
+            -bump_low * knee,
+            0.0,
+            rebound_low * knee,
+            (rebound_low + rebound_high) * knee,
+        ]
+    )
+    return DamperCurve(v, f)
+
+
+@dataclass(frozen=True)
+class Corner:
+    """Where a kind's components attach: one suspension joint over one tyre.
+
+    Attributes:
+        prefix: prefix of its parameter names (``""``; ``front_`` on the half car).
+        joint: the suspension joint (coordinate = extension, m).
+        tyre: the tyre actuator under it.
+        ks: the parameter holding its linear spring rate (N/m).
+        cs: the parameter holding its linear damping (N.s/m).
+        static_load: parameters -> the static force in its spring (N): the weight
+            it carries.
+        responses: a batch of the kind's responses -> this corner's (travel from
+            ride height (n, nstep) m, its rate (n, nstep) m/s, total tyre force (n,
+            nstep) N, static tyre load (n,) N), read from the sensors named
+            :attr:`velocity_sensor` and :attr:`tyre_sensor`.
+    """
+
+    prefix: str
+    joint: str
+    tyre: str
+    ks: str
+    cs: str
+    static_load: Callable[[Mapping[str, float]], float]
+    responses: Callable[[Any], tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]
+
+    @property
+    def velocity_sensor(self) -> str:
+        """The ``jointvel`` sensor the builder adds on its suspension joint."""
+        return self.prefix + "susp_vel"
+
+    @property
+    def tyre_sensor(self) -> str:
+        """The ``actuatorfrc`` sensor the builder adds on its tyre: the total tyre force
+        at each sample time (the clamped one, for a lift-off tyre)."""
+        return self.prefix + "tire_load"
+
+
+@dataclass(frozen=True)
+class CornerSpec:
+    """A corner's chosen components (the scenario's ``vehicle:`` sections).
+
+    Attributes:
+        damper: ``linear`` (the joint damping, ``cs``), ``bilinear`` (its five
+            parameters are design values) or ``table``.
+        table: for ``table``, the dyno curve as read from its file (before the
+            motion ratio): (velocities m/s, forces N), tuples so that the choice
+            hashes.
+        table_source: where the table came from (for messages).
+        spring: ``linear`` or ``progressive`` (``spring_k2``, ``spring_k3``).
+        bump_stop, rebound_stop: whether each stop is fitted (its clearance and
+            stiffness are design values).
+        lift_off: the tyre cannot pull.
+    """
+
+    damper: str = "linear"
+    table: tuple[tuple[float, ...], tuple[float, ...]] | None = field(default=None, repr=False)
+    table_source: str = ""
+    spring: str = "linear"
+    bump_stop: bool = False
+    rebound_stop: bool = False
+    lift_off: bool = False
+
+    @property
+    def nonlinear(self) -> bool:
+        return self != CornerSpec()
+
+
+# parameter name (without the corner prefix) -> (unit, description, default)
+COMPONENT_PARAMETERS: dict[str, tuple[str, str, float]] = {
+    "bump_low": ("N.s/m", "damper bump (compression) slope below the knee", 0.0),
+    "bump_high": ("N.s/m", "damper bump slope beyond the knee", 0.0),
+    "rebound_low": ("N.s/m", "damper rebound (extension) slope below the knee", 0.0),
+    "rebound_high": ("N.s/m", "damper rebound slope beyond the knee", 0.0),
+    "knee": ("m/s", "damper knee velocity", 0.0),
+    "motion_ratio": ("-", "damper velocity over wheel velocity", 1.0),
+    "spring_k2": ("N/m^2", "progressive spring: force term k2*d^2 (d = compression)", 0.0),
+    "spring_k3": ("N/m^3", "progressive spring: force term k3*d^3", 0.0),
+    "bump_stop_clearance": ("m", "compression from ride height before the bump stop", 0.0),
+    "bump_stop_stiffness": ("N/m", "bump stop rate", 0.0),
+    "rebound_stop_clearance": ("m", "extension from ride height before the rebound stop", 0.0),
+    "rebound_stop_stiffness": ("N/m", "rebound stop rate", 0.0),
+}
+BILINEAR = ("bump_low", "bump_high", "rebound_low", "rebound_high", "knee")
+
+
+def parameter_names(spec: CornerSpec) -> tuple[str, ...]:
+    """The component parameters a corner with ``spec`` uses (without its prefix)."""
+    names: list[str] = []
+    if spec.damper == "bilinear":
+        names += [*BILINEAR, "motion_ratio"]
+    if spec.damper == "table":
+        names.append("motion_ratio")
+    if spec.spring == "progressive":
+        names += ["spring_k2", "spring_k3"]
+    if spec.bump_stop:
+        names += ["bump_stop_clearance", "bump_stop_stiffness"]
+    if spec.rebound_stop:
+        names += ["rebound_stop_clearance", "rebound_stop_stiffness"]
+    return tuple(names)
+
+
+@dataclass(frozen=True)
+class Fitted:
+    """One corner with its components, for one design: the forces as functions
+    (numpy), shared by the model writer, the metrics and the reference.
+
+    Attributes:
+        spec: the chosen components.
+        values: the design's parameters for this corner (prefix removed).
+    """
+
+    spec: CornerSpec
+    values: Mapping[str, float]
+
+    def damper(self) -> DamperCurve | None:
+        """The wheel-frame damper curve, or None for the linear damper."""
+        v = self.values
+        if self.spec.damper == "bilinear":
+            curve = bilinear(*(v[k] for k in BILINEAR))
+        elif self.spec.damper == "table":
+            curve = DamperCurve(*(np.array(a, dtype=float) for a in self.spec.table))
+        else:
+            return None
+        return curve.at_wheel(v.get("motion_ratio", 1.0))
+
+    def damper_force(self, velocity_mps: np.ndarray) -> np.ndarray:
+        """Damper force (N, + = resisting extension) at suspension velocities."""
+        curve = self.damper()
+        if curve is None:
+            return self.values["cs"] * np.asarray(velocity_mps)
+        return curve.force(velocity_mps)
+
+    def spring_force(self, compression_m: np.ndarray) -> np.ndarray:
+        """Spring force (N, + = pushing the body up) at compressions from its unloaded
+        length."""
+        d = np.asarray(compression_m)
+        f = self.values["ks"] * d
+        if self.spec.spring == "progressive":
+            f = f + self.values["spring_k2"] * d**2 + self.values["spring_k3"] * d**3
+        return f
+
+    def static_compression(self, load_n: float) -> float:
+        """The spring's compression (m) under its static load."""
+        ks = self.values["ks"]
+        if self.spec.spring == "linear":
+            return load_n / ks
+        k2, k3 = self.values["spring_k2"], self.values["spring_k3"]
+        roots = np.roots([k3, k2, ks, -load_n] if k3 else [k2, ks, -load_n])
+        real = sorted(r.real for r in roots if abs(r.imag) < 1e-9 * abs(r) and r.real > 0)
+        if not real:
+            raise ValueError("the progressive spring carries no static load")
+        return float(real[0])
+
+    def max_damping(self) -> float:
+        """The steepest slope of its damper curve, N.s/m (``cs`` when linear)."""
+        curve = self.damper()
+        if curve is None:
+            return self.values["cs"]
+        return float(np.max(np.diff(curve.force_n) / np.diff(curve.velocity_mps)))
+
+    def stop_rate(self) -> float:
+        """The stiffer engaged stop's rate, N/m (0 without stops): what a stop adds to
+        the spring once it touches."""
+        v = self.values
+        rates = [v["bump_stop_stiffness"]] if self.spec.bump_stop else []
+        rates += [v["rebound_stop_stiffness"]] if self.spec.rebound_stop else []
+        return max(rates, default=0.0)
+
+    def stop_force(self, travel_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(bump, rebound) stop forces (N, >= 0, magnitudes) at travels from ride
+        height (m, + = extension)."""
+        t = np.asarray(travel_m)
+        v = self.values
+        bump = np.zeros_like(t, dtype=float)
+        rebound = np.zeros_like(t, dtype=float)
+        if self.spec.bump_stop:
+            bump = v["bump_stop_stiffness"] * np.maximum(-v["bump_stop_clearance"] - t, 0.0)
+        if self.spec.rebound_stop:
+            rebound = v["rebound_stop_stiffness"] * np.maximum(t - v["rebound_stop_clearance"], 0.0)
+        return bump, rebound
+
+
+def corner_values(corner: Corner, values: Mapping[str, float]) -> dict[str, float]:
+    """A design's parameters for one corner, prefix removed; ``ks``/``cs`` as ``ks``/
+    ``cs`` whatever the kind calls them."""
+    n = len(corner.prefix)
+    out = {k[n:]: v for k, v in values.items() if k.startswith(corner.prefix)}
+    out["ks"], out["cs"] = values[corner.ks], values[corner.cs]
+    return out
+
+
+def static_weight(mass: str) -> Callable[[Mapping[str, float]], float]:
+    """A static load function: the weight of one mass parameter (N)."""
+    return lambda values: values[mass] * GRAVITY_MPS2
+
+
+def _names(corner: Corner, prefix: str) -> dict[str, str]:
+    """The MJCF element names a corner's components add (``prefix``: the copy's)."""
+    base = prefix + corner.prefix
+    return {
+        "damper": base + "damper_",
+        "bump_stop": base + "bump_stop",
+        "rebound_stop": base + "rebound_stop",
+    }
+
+
+def add_to_spec(spec: Any, corner: Corner, chosen: CornerSpec, values: Mapping[str, float]) -> None:
+    """Adds a corner's components to an ``MjSpec`` (before compiling), with the values
+    of ``values`` (the scenario's design)."""
+    import mujoco  # only the simulator builds models; this module stays numpy-only
+
+    names = _names(corner, "")
+    fitted = Fitted(chosen, corner_values(corner, values))
+    curve = fitted.damper()
+    if curve is not None:
+        for i, (b0, b2, lo, hi) in enumerate(curve.terms()):
+            act = spec.add_actuator(
+                name=f"{names['damper']}{i}", target=corner.joint, trntype=mujoco.mjtTrn.mjTRN_JOINT
+            )
+            act.gaintype = mujoco.mjtGain.mjGAIN_FIXED
+            act.gainprm[0] = 0.0
+            act.biastype = mujoco.mjtBias.mjBIAS_AFFINE
+            act.biasprm[:3] = [b0, 0.0, b2]
+            act.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
+            act.forcerange = [lo, hi]
+            act.ctrllimited = mujoco.mjtLimited.mjLIMITED_FALSE
+        spec.joint(corner.joint).damping[0] = 0.0
+    for stop in ("bump_stop", "rebound_stop"):
+        if getattr(chosen, stop):
+            tendon = spec.add_tendon(name=names[stop])
+            tendon.wrap_joint(corner.joint, 1.0)
+            tendon.springlength = [-BAND_M, BAND_M]  # placed per design (:func:`write`)
+    if chosen.lift_off:
+        tyre = spec.actuator(corner.tyre)
+        tyre.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
+        tyre.forcerange = [0.0, np.inf]
+
+
+def write(
+    model: Any, corner: Corner, chosen: CornerSpec, values: Mapping[str, float], prefix: str = ""
+) -> None:
+    """Writes one design's component values into a compiled model (the copy named by
+    ``prefix``), in place: damper segments, spring polynomial, stop bands around the
+    static ride height and stop rates."""
+    names = _names(corner, prefix)
+    fitted = Fitted(chosen, corner_values(corner, values))
+    joint = model.joint(prefix + corner.joint)
+    curve = fitted.damper()
+    if curve is not None:
+        model.dof_damping[int(joint.dofadr[0])] = 0.0
+        for i, (b0, b2, lo, hi) in enumerate(curve.terms()):
+            a = model.actuator(f"{names['damper']}{i}").id
+            model.actuator_biasprm[a, :3] = [b0, 0.0, b2]
+            model.actuator_forcerange[a] = [lo, hi]
+    if chosen.spring == "progressive":
+        # MuJoCo: force = -(k1 x + p0 x^2 + p1 x^3), x = extension = -compression
+        model.jnt_stiffnesspoly[joint.id] = [
+            -fitted.values["spring_k2"],
+            fitted.values["spring_k3"],
+        ]
+    if chosen.bump_stop or chosen.rebound_stop:
+        # the joint coordinate at ride height: minus the spring's static compression
+        # about its reference
+        ride = float(model.qpos_spring[joint.qposadr[0]]) - fitted.static_compression(
+            corner.static_load(values)
+        )
+        v = fitted.values
+        if chosen.bump_stop:
+            t = model.tendon(names["bump_stop"]).id
+            model.tendon_lengthspring[t] = [ride - v["bump_stop_clearance"], BAND_M]
+            model.tendon_stiffness[t] = v["bump_stop_stiffness"]
+        if chosen.rebound_stop:
+            t = model.tendon(names["rebound_stop"]).id
+            model.tendon_lengthspring[t] = [-BAND_M, ride + v["rebound_stop_clearance"]]
+            model.tendon_stiffness[t] = v["rebound_stop_stiffness"]
+
+
+def verify(model: Any, corner: Corner, chosen: CornerSpec, values: Mapping[str, float]) -> None:
+    """Compares every component coefficient the compiler produced with the value
+    written into the spec.
+
+    Raises:
+        ValueError: naming the element whose compiled value differs (the compiler
+            rewrote it: e.g. a positive velocity bias read as a damping ratio).
+    """
+    curve = Fitted(chosen, corner_values(corner, values)).damper()
+    if curve is None:
+        return
+    for i, (b0, b2, lo, hi) in enumerate(curve.terms()):
+        name = f"{_names(corner, '')['damper']}{i}"
+        a = model.actuator(name).id
+        got = [*model.actuator_biasprm[a, :3], *model.actuator_forcerange[a]]
+        if not np.array_equal(got, [b0, 0.0, b2, lo, hi]):
+            raise ValueError(
+                f"the compiler rewrote damper actuator {name}: wrote bias {[b0, 0.0, b2]} and "
+                f"range {[lo, hi]}, compiled {got[:3]} and {got[3:]}"
+            )
+
+
+AIRBORNE_RATIO = 1e-6  # a tyre force below this share of its static load is none
+# metric (without the corner prefix) -> unit
+METRICS: dict[str, str] = {
+    "min_tire_load_ratio": "-",
+    "airborne_time_s": "s",
+    "longest_airborne_s": "s",
+    "bump_stop_time_s": "s",
+    "rebound_stop_time_s": "s",
+    "max_bump_stop_force": "N",
+    "max_rebound_stop_force": "N",
+    "max_abs_damper_force": "N",
+    "max_abs_damper_velocity": "m/s",
+}
+
+
+def longest_run(mask: np.ndarray) -> np.ndarray:
+    """The longest run of consecutive True samples per row of ``mask`` (n, nstep), (n,)."""
+    out = np.zeros(len(mask), dtype=int)
+    for i, row in enumerate(mask):
+        if row.any():
+            edges = np.diff(np.concatenate(([0], row.astype(np.int8), [0])))
+            out[i] = int(np.max(np.flatnonzero(edges == -1) - np.flatnonzero(edges == 1)))
+    return out
+
+
+def corner_metrics(
+    corner: Corner,
+    chosen: CornerSpec,
+    responses: Any,
+    params: Sequence[Mapping[str, float]],
+) -> dict[str, np.ndarray]:
+    """A corner's road-holding, stop and damper metrics, (n,) each (names prefixed
+    with the corner's): the minimum total tyre force over the static load; the time
+    with the tyre off the road (force below :data:`AIRBORNE_RATIO` of static) and its
+    longest interval; each stop's engaged time and peak force; the damper's peak
+    force and velocity. Times count samples times dt."""
+    travel, velocity, tyre, static = corner.responses(responses)
+    dt = responses.timestep_s
+    off = tyre <= AIRBORNE_RATIO * static[:, None]
+    out = {
+        "min_tire_load_ratio": np.min(tyre, axis=1) / static,
+        "airborne_time_s": off.sum(axis=1) * dt,
+        "longest_airborne_s": longest_run(off) * dt,
+    }
+    bump, rebound, damper = [], [], []
+    for i, p in enumerate(params):
+        fitted = Fitted(chosen, corner_values(corner, p))
+        b, r = fitted.stop_force(travel[i])
+        bump.append((np.count_nonzero(b > 0) * dt, np.max(b)))
+        rebound.append((np.count_nonzero(r > 0) * dt, np.max(r)))
+        damper.append(np.max(np.abs(fitted.damper_force(velocity[i]))))
+    out["bump_stop_time_s"], out["max_bump_stop_force"] = np.array(bump).T
+    out["rebound_stop_time_s"], out["max_rebound_stop_force"] = np.array(rebound).T
+    out["max_abs_damper_force"] = np.array(damper)
+    out["max_abs_damper_velocity"] = np.max(np.abs(velocity), axis=1)
+    return {corner.prefix + k: v for k, v in out.items()}
+
+
+def compose(kind: Any, components: tuple[tuple[str, CornerSpec], ...]) -> Any:
+    """The kind with a scenario's nonlinear components: their parameters (usable as
+    genes), the velocity sensors the builder adds, and the component metrics beside
+    the kind's own. No components: the kind itself."""
+    chosen = {prefix: spec for prefix, spec in components if spec.nonlinear}
+    if not chosen:
+        return kind
+    corners = [c for c in kind.corners if c.prefix in chosen]
+    parameters = dict(kind.parameters)
+    metrics = dict(kind.metrics)
+    for corner in corners:
+        for name in parameter_names(chosen[corner.prefix]):
+            unit, description, _ = COMPONENT_PARAMETERS[name]
+            key = corner.prefix + name
+            # a clearance or a progressive term may be 0 (the loader refuses < 0)
+            signed = name.endswith("_clearance") or name.startswith("spring_k")
+            parameters[key] = Parameter(key, key, unit, description, None, signed=signed)
+        metrics.update({corner.prefix + k: u for k, u in METRICS.items()})
+    base_metrics = kind.ride_metrics
+
+    def ride_metrics(responses: Any, params: Sequence[Mapping[str, float]], **kw: Any) -> dict:
+        out = base_metrics(responses, params, **kw)
+        for corner in corners:
+            out.update(corner_metrics(corner, chosen[corner.prefix], responses, params))
+        return st.blank_failed(out, responses.failure)
+
+    return replace(
+        kind,
+        parameters=parameters,
+        metrics=metrics,
+        sensors=(
+            *kind.sensors,
+            *(name for c in corners for name in (c.velocity_sensor, c.tyre_sensor)),
+        ),
+        ride_metrics=ride_metrics,
+        components=tuple(sorted(chosen.items())),
+    )

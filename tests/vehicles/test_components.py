@@ -1,0 +1,383 @@
+"""Nonlinear suspension components: the force laws against their definitions, the
+MuJoCo build against the force laws, and MuJoCo rollouts against the independent
+scipy reference (``vehicles.nonlinear_reference``)."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import mujoco
+import numpy as np
+import pytest
+
+from suspga import config
+from suspga.config.components import read_damper_table
+from suspga.config.scenario import composed_kind
+from suspga.errors import InputError
+from suspga.sim.equilibrium import static_equilibrium
+from suspga.sim.evaluation import Evaluator
+from suspga.sim.model import build_model, model_xml
+from suspga.sim.rollout import BatchSimulator
+from suspga.vehicles import KINDS, nonlinear_reference
+from suspga.vehicles.components import CornerSpec, DamperCurve, Fitted, bilinear
+from tests.conftest import DATA, pothole_mapping, sine_mapping
+
+BILINEAR = {"bump_low": 2500.0, "bump_high": 900.0, "rebound_low": 6000.0, "rebound_high": 2000.0}
+TIMES = ("airborne_time_s", "longest_airborne_s", "bump_stop_time_s", "rebound_stop_time_s")
+
+
+def summed(terms, v):
+    """The sum of clamped affine actuator forces at velocities v (the MuJoCo law)."""
+    return sum(np.clip(b0 + b2 * v, lo, hi) for b0, b2, lo, hi in terms)
+
+
+def test_bilinear_curve_is_the_two_slope_definition():
+    c = bilinear(2500.0, 900.0, 6000.0, 2000.0, 0.1)
+    v = np.linspace(-2.0, 2.0, 4001)
+    low = np.where(v < 0, 2500.0, 6000.0)
+    high = np.where(v < 0, 900.0, 2000.0)
+    magnitude = np.where(np.abs(v) <= 0.1, low * np.abs(v), low * 0.1 + high * (np.abs(v) - 0.1))
+    np.testing.assert_allclose(c.force(v), np.sign(v) * magnitude, rtol=1e-12, atol=1e-9)
+
+
+@pytest.mark.parametrize(
+    "curve",
+    [
+        bilinear(2500.0, 900.0, 6000.0, 2000.0, 0.1),
+        bilinear(800.0, 3000.0, 1200.0, 5000.0, 0.3),  # progressive: stiffer beyond the knee
+        read_damper_table(DATA / "damper_dyno.csv", file="t", key="k"),
+        read_damper_table(DATA / "damper_dyno.csv", file="t", key="k").at_wheel(0.7),
+    ],
+)
+def test_actuator_terms_sum_to_minus_the_curve(curve):
+    v = np.concatenate([np.linspace(-4.0, 4.0, 8001), curve.velocity_mps])
+    terms = curve.terms()
+    assert all(b2 <= 0 for _, b2, _, _ in terms)  # never the compiler's damping-ratio trap
+    np.testing.assert_allclose(summed(terms, v), -curve.force(v), rtol=1e-12, atol=1e-9)
+
+
+def test_motion_ratio_scales_velocity_and_force():
+    curve = read_damper_table(DATA / "damper_dyno.csv", file="t", key="k")
+    wheel = curve.at_wheel(0.7)
+    v = np.linspace(-1.0, 1.0, 41)
+    np.testing.assert_allclose(wheel.force(v), 0.7 * curve.force(0.7 * v), rtol=1e-12)
+
+
+def pothole(**vehicle):
+    return config.from_mapping(pothole_mapping(**vehicle))
+
+
+def test_mujoco_forces_are_the_component_laws():
+    scen = pothole()
+    model = build_model(scen)
+    data = mujoco.MjData(model)
+    p = scen.parameters()
+    fitted = Fitted(dict(scen.kind.components)[""], p)
+    eq = static_equilibrium(model, data)
+    susp = model.joint("suspension")
+    dampers = [a for a in range(model.nu) if model.actuator(a).name.startswith("damper_")]
+    assert len(dampers) == 4
+    ride = eq.qpos[susp.qposadr[0]]
+    # the spring carries the body at rest: the stops sit clear of it
+    assert ride == pytest.approx(-fitted.static_compression(p["ms"] * 9.81), rel=1e-9)
+    for v in (-1.3, -0.1, -0.04, 0.0, 0.07, 0.1, 0.9):
+        data.qpos[:] = eq.qpos
+        data.qvel[:] = 0.0
+        data.qvel[susp.dofadr[0]] = v
+        mujoco.mj_forward(model, data)
+        got = data.actuator_force[dampers].sum()
+        assert got == pytest.approx(-fitted.damper_force(np.array(v)), rel=1e-12, abs=1e-9)
+    for travel in (-0.07, -0.04, 0.0, 0.06, 0.08):
+        data.qpos[:] = eq.qpos
+        data.qpos[susp.qposadr[0]] = ride + travel
+        data.qvel[:] = 0.0
+        mujoco.mj_forward(model, data)
+        bump, rebound = fitted.stop_force(np.array(travel))
+        stops = data.qfrc_passive[susp.dofadr[0]] + p["ks"] * (ride + travel)
+        assert stops == pytest.approx(float(bump - rebound), abs=1e-6)
+    # the tyre cannot pull: the wheel lifted 5 cm clear of the road
+    data.qpos[:] = eq.qpos
+    data.qpos[model.joint("wheel_hop").qposadr[0]] += 0.05
+    data.qvel[:] = 0.0
+    mujoco.mj_forward(model, data)
+    assert data.actuator_force[model.actuator("tire").id] == 0.0
+
+
+def test_progressive_spring_force_is_its_polynomial():
+    data = pothole_mapping(
+        spring={"kind": "progressive", "k2": 4.0e5, "k3": 6.0e6},
+        damper=None,
+        bump_stop=None,
+        rebound_stop=None,
+    )
+    data["vehicle"]["suspension_damping"] = 2000.0
+    scen = config.from_mapping(data)
+    model = build_model(scen)
+    data = mujoco.MjData(model)
+    susp = model.joint("suspension")
+    p = scen.parameters()
+    for d in (0.01, 0.05, 0.12):
+        data.qpos[:] = 0.0
+        data.qpos[susp.qposadr[0]] = -d  # compressed by d from the unloaded length
+        data.qvel[:] = 0.0
+        mujoco.mj_forward(model, data)
+        expected = p["ks"] * d + 4.0e5 * d**2 + 6.0e6 * d**3
+        assert data.qfrc_passive[susp.dofadr[0]] == pytest.approx(expected, rel=1e-12)
+
+
+def test_a_coefficient_the_compiler_rewrites_is_caught():
+    # the trap itself: zero gain, no position bias, a positive velocity bias
+    spec = mujoco.MjSpec.from_string(build_model_xml())
+    act = spec.add_actuator(name="trap", target="suspension", trntype=mujoco.mjtTrn.mjTRN_JOINT)
+    act.gainprm[0] = 0.0
+    act.biastype = mujoco.mjtBias.mjBIAS_AFFINE
+    act.biasprm[:3] = [0.0, 0.0, 500.0]
+    compiled = spec.compile()
+    assert compiled.actuator_biasprm[compiled.actuator("trap").id, 2] != 500.0
+    # a falling damper table (the loader refuses one) would need such a term: the
+    # builder compares what it wrote with what compiled and stops
+    falling = ((-1.0, -0.5, 0.0, 0.5, 1.0), (-900.0, -1000.0, 0.0, 1000.0, 900.0))
+    chosen = ((("", CornerSpec(damper="table", table=falling))),)
+    scen = dataclasses.replace(pothole(), components=chosen)
+    with pytest.raises(InputError, match="compiler rewrote damper actuator"):
+        build_model(scen)
+
+
+def build_model_xml() -> str:
+    return config.from_mapping(sine_mapping()).mjcf_xml
+
+
+def test_linear_settings_build_todays_model():
+    plain = config.from_mapping(sine_mapping())
+    linear = config.from_mapping(
+        sine_mapping(
+            vehicle__damper={"kind": "linear"},
+            vehicle__spring={"kind": "linear"},
+            vehicle__tire={"lift_off": False},
+        )
+    )
+    assert linear.kind is KINDS["quarter_car"]
+    assert model_xml(linear) == model_xml(plain)
+    designs = [{"ks": 60000.0, "cs": 20000.0}, {"ks": 150000.0, "cs": 90000.0}]
+    with Evaluator(plain) as a, Evaluator(linear) as b:
+        x, y = a.evaluate(designs), b.evaluate(designs)
+    for name in x.metrics:
+        np.testing.assert_array_equal(x.metrics[name], y.metrics[name])
+
+
+def test_bilinear_with_one_slope_is_the_linear_damper():
+    cs = 3000.0
+    same = {k: cs for k in BILINEAR} | {"kind": "bilinear", "knee": 0.1}
+    nonlinear = pothole(damper=same, bump_stop=None, rebound_stop=None, tire=None)
+    data = pothole_mapping(damper=None, bump_stop=None, rebound_stop=None, tire=None)
+    data["vehicle"]["suspension_damping"] = cs
+    linear = config.from_mapping(data)
+    designs = [{"ks": 20000.0}, {"ks": 55000.0}]
+    with Evaluator(nonlinear) as a, Evaluator(linear) as b:
+        x, y = a.evaluate(designs), b.evaluate(designs)
+    for name in y.metrics:
+        np.testing.assert_allclose(x.metrics[name], y.metrics[name], rtol=1e-9, err_msg=name)
+
+
+def reference_metrics(scen, design):
+    p = scen.parameters(design)
+    spec = dict(scen.kind.components)[""]
+    r = nonlinear_reference.quarter_car(
+        p, spec, scen.road, scen.speed_mps, scen.road_input().time_s
+    )
+    return r, scen.kind.ride_metrics(r, [p], body_freq=scen.body_freq)
+
+
+def assert_matches_reference(scen, designs):
+    """Every metric within 0.5 % of the reference (jerk aside: a point follower's
+    road slope jumps); times counted in samples within 4 samples (an edge pair per
+    interval, two intervals), the minimum tyre load and a stop's peak force within
+    0.5 % of the static load where they are near 0."""
+    dt = scen.simulation.timestep_s
+    with Evaluator(scen) as ev:
+        sim = ev.evaluate(designs)
+    assert sim.failure == (None,) * len(designs)
+    worst = {}
+    for i, design in enumerate(designs):
+        _, ref = reference_metrics(scen, design)
+        for name, value in ref.items():
+            r, s = float(value[0]), float(sim.metrics[name][i])
+            if name.endswith("_jerk"):
+                continue
+            if name in TIMES:
+                error = abs(s - r) / (4 * dt)
+            elif name == "min_tire_load_ratio":  # 0 when the tyre lifts off
+                error = abs(s - r) / max(0.005 * abs(r), 0.005)
+            elif name.startswith("max_") and name.endswith("_stop_force"):
+                # a stop's peak force against the spring's static force
+                error = abs(s - r) / (0.005 * scen.parameters(design)["ms"] * 9.81)
+            else:
+                error = abs(s / r - 1.0) / 0.005
+            worst[name] = max(worst.get(name, 0.0), error)
+    failing = {k: round(v, 3) for k, v in worst.items() if v > 1.0}
+    assert not failing, failing
+
+
+DAMPER_DESIGNS = [
+    {"bump_low": 1500.0, "bump_high": 500.0, "rebound_low": 3000.0, "rebound_high": 1000.0},
+    {"bump_low": 4000.0, "bump_high": 1500.0, "rebound_low": 9000.0, "rebound_high": 3000.0},
+    {"bump_low": 2500.0, "bump_high": 2500.0, "rebound_low": 6000.0, "rebound_high": 500.0},
+    {"bump_low": 800.0, "bump_high": 2000.0, "rebound_low": 1500.0, "rebound_high": 4000.0},
+    {"bump_low": 3000.0, "bump_high": 900.0, "rebound_low": 3000.0, "rebound_high": 900.0},
+]
+
+
+def test_bilinear_damper_matches_the_reference():
+    data = pothole_mapping(bump_stop=None, rebound_stop=None, tire=None)
+    data["design"] = {k: [500.0, 10000.0] for k in BILINEAR} | {"ks": [15000, 60000]}
+    designs = [
+        {**d, "ks": ks}
+        for d, ks in zip(DAMPER_DESIGNS, (15000, 30000, 45000, 60000, 25000), strict=True)
+    ]
+    assert_matches_reference(config.from_mapping(data), designs)
+
+
+def test_table_damper_matches_the_reference(tmp_path):
+    data = pothole_mapping(
+        damper={"kind": "table", "path": str(DATA / "damper_dyno.csv")},
+        bump_stop=None,
+        rebound_stop=None,
+        tire=None,
+    )
+    data["design"] = {"ks": [15000, 60000], "motion_ratio": [0.5, 1.5]}
+    designs = [
+        {"ks": 15000.0, "motion_ratio": 0.5},
+        {"ks": 60000.0, "motion_ratio": 1.5},
+        {"ks": 30000.0, "motion_ratio": 1.0},
+        {"ks": 45000.0, "motion_ratio": 0.7},
+        {"ks": 20000.0, "motion_ratio": 1.3},
+    ]
+    assert_matches_reference(config.from_mapping(data), designs)
+
+
+def test_progressive_spring_matches_the_reference():
+    data = pothole_mapping(
+        damper=None, bump_stop=None, rebound_stop=None, tire=None, spring={"kind": "progressive"}
+    )
+    data["vehicle"]["suspension_damping"] = 2500.0
+    # the linear tyre pulls at the bump's end, where its force jumps with the road's
+    # slope: its peak pull holds 0.5 % from 0.125 ms (1.7 % at 0.5 ms; the road held
+    # over each step is first order)
+    data["simulation"]["timestep"] = 0.000125
+    data["design"] = {"ks": [15000, 60000], "spring_k2": [0.0, 1e6], "spring_k3": [0.0, 5e7]}
+    designs = [
+        {"ks": 15000.0, "spring_k2": 1e6, "spring_k3": 0.0},
+        {"ks": 60000.0, "spring_k2": 0.0, "spring_k3": 5e7},
+        {"ks": 30000.0, "spring_k2": 5e5, "spring_k3": 2e7},
+        {"ks": 20000.0, "spring_k2": 2e5, "spring_k3": 5e7},
+        {"ks": 45000.0, "spring_k2": 1e6, "spring_k3": 1e7},
+    ]
+    assert_matches_reference(config.from_mapping(data), designs)
+
+
+def test_stops_match_the_reference():
+    data = pothole_mapping(damper=None, tire=None)
+    data["vehicle"]["suspension_damping"] = 2000.0
+    data["simulation"]["timestep"] = 0.0000625  # as for the progressive spring (0.53 % at 0.125)
+    data["design"] = {
+        "ks": [15000, 60000],
+        "bump_stop_clearance": [0.0, 0.06],
+        "bump_stop_stiffness": [5e4, 1e6],
+        "rebound_stop_clearance": [0.0, 0.06],
+    }
+    designs = [
+        {"ks": 15000.0, "bump_stop_clearance": 0.02, "bump_stop_stiffness": 1e6,
+         "rebound_stop_clearance": 0.03},
+        {"ks": 60000.0, "bump_stop_clearance": 0.005, "bump_stop_stiffness": 5e4,
+         "rebound_stop_clearance": 0.005},
+        {"ks": 30000.0, "bump_stop_clearance": 0.04, "bump_stop_stiffness": 3e5,
+         "rebound_stop_clearance": 0.06},
+        {"ks": 20000.0, "bump_stop_clearance": 0.01, "bump_stop_stiffness": 5e5,
+         "rebound_stop_clearance": 0.02},
+        {"ks": 45000.0, "bump_stop_clearance": 0.03, "bump_stop_stiffness": 1e5,
+         "rebound_stop_clearance": 0.01},
+    ]  # fmt: skip
+    assert_matches_reference(config.from_mapping(data), designs)
+
+
+LIFT_DESIGNS = [
+    {"ks": 15000.0, "cs": 500.0},
+    {"ks": 60000.0, "cs": 6000.0},
+    {"ks": 30000.0, "cs": 1500.0},
+    {"ks": 45000.0, "cs": 3000.0},
+    {"ks": 20000.0, "cs": 800.0},
+]
+
+
+def lift_off_scenario():
+    data = pothole_mapping(damper=None, bump_stop=None, rebound_stop=None)
+    data["design"] = {"ks": [15000, 60000], "cs": [500, 6000]}
+    return config.from_mapping(data)
+
+
+def test_lift_off_tyre_matches_the_reference():
+    assert_matches_reference(lift_off_scenario(), LIFT_DESIGNS)
+
+
+def airborne_edges(responses, time_s):
+    """(start, end) sample times of each interval with the tyre off the road."""
+    off = responses.tire_load_n[0] <= 1e-6 * responses.static_tire_force_n[0]
+    edges = np.diff(np.concatenate(([0], off.astype(int), [0])))
+    return time_s[np.flatnonzero(edges == 1)], time_s[np.flatnonzero(edges == -1) - 1]
+
+
+def test_lift_off_and_touchdown_within_one_timestep():
+    scen = lift_off_scenario()
+    dt = scen.simulation.timestep_s
+    t = scen.road_input().time_s
+    lifted = 0
+    with Evaluator(scen) as ev:
+        for design in LIFT_DESIGNS:
+            sim = ev.responses([design])
+            ref, _ = reference_metrics(scen, design)
+            (s0, s1), (r0, r1) = airborne_edges(sim, t), airborne_edges(ref, t)
+            assert len(s0) == len(r0)
+            np.testing.assert_allclose(s0, r0, atol=dt + 1e-12)
+            np.testing.assert_allclose(s1, r1, atol=dt + 1e-12)
+            lifted += len(r0) > 0
+    assert lifted >= 3  # the test means something: most designs leave the road
+
+
+def test_every_component_at_once_matches_the_reference():
+    scen = pothole()
+    assert_matches_reference(scen, [{"ks": 15000.0}, {"ks": 37500.0}, {"ks": 60000.0}])
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_packed_rollouts_are_bit_identical(threads):
+    scen = pothole()
+    designs = [scen.parameters({"ks": ks}) for ks in np.linspace(15000, 60000, 5)]
+    designs[2] = {**designs[2], "ks": 5e9}  # diverges (RK4 at 0.5 ms): its pack reruns
+    with Evaluator(scen) as ev:
+        model, road = ev.model, ev.road
+        packer = ev.simulator._packer
+    results = []
+    for pack in (1, 3):
+        with BatchSimulator(
+            model, scen.kind, road, nthread=threads, packer=packer, pack_size=pack
+        ) as sim:
+            results.append(sim.record(designs))
+    (a, fa, sa), (b, fb, sb) = results
+    assert sa == sb
+    np.testing.assert_array_equal(a, b)
+    np.testing.assert_array_equal(fa, fb)
+
+
+def test_composed_kind_is_shared_and_adds_its_metrics():
+    scen = pothole()
+    assert scen.kind is composed_kind("quarter_car", scen.components)
+    for name in ("min_tire_load_ratio", "airborne_time_s", "max_abs_damper_force"):
+        assert name in scen.kind.metrics
+    assert "bump_low" in scen.kind.parameters
+    assert "min_tire_load_ratio" not in KINDS["quarter_car"].metrics
+
+
+def test_damper_curve_extends_its_end_slopes():
+    curve = DamperCurve(np.array([-1.0, 0.0, 2.0]), np.array([-10.0, 0.0, 4.0]))
+    assert curve.force(np.array(-3.0)) == pytest.approx(-30.0)
+    assert curve.force(np.array(5.0)) == pytest.approx(10.0)
