@@ -182,11 +182,45 @@ def exact_metrics(scen: Scenario, designs: list[dict]) -> dict[str, np.ndarray]:
     return metrics
 
 
+def worst_against_reference(scen: Scenario, designs: list[dict]) -> dict[str, float]:
+    """For a scenario with nonlinear components: per metric, the largest disagreement
+    of MuJoCo with the scipy reference over ``designs`` and every speed, as a relative
+    error (``nonlinear_reference.agreement``'s score times its 0.5 % tolerance)."""
+    from suspga.sim.evaluation import Evaluator
+    from suspga.vehicles import nonlinear_reference as nr
+
+    worst: dict[str, float] = {}
+    spec = dict(scen.kind.components)[""]
+    for speed in scen.speeds:
+        one = scen.at_speed(speed)
+        with Evaluator(one) as ev:
+            sim = ev.evaluate(designs)
+        assert sim.failure == (None,) * len(designs)
+        t = one.road_input().time_s
+        for i, design in enumerate(designs):
+            p = one.parameters(design)
+            ref = one.kind.ride_metrics(
+                nr.quarter_car(p, spec, one.road, speed, t), [p], body_freq=one.body_freq
+            )
+            scores = nr.agreement(
+                sim.row(i),
+                {k: float(v[0]) for k, v in ref.items()},
+                dt=one.simulation.timestep_s,
+                weight_n=p["ms"] * 9.81,
+            )
+            for name, score in scores.items():
+                worst[name] = max(worst.get(name, 0.0), score * nr.TOLERANCE)
+    return worst
+
+
 def worst_against_exact(scen: Scenario, designs: list[dict]) -> dict[str, float]:
     """Per metric (and the objective), the largest relative error of MuJoCo's value
-    against the exact linear reference over ``designs``."""
+    against the exact linear reference over ``designs`` (the scipy reference for a
+    scenario with nonlinear components)."""
     from suspga.sim.evaluation import Evaluator
 
+    if scen.kind.components:
+        return worst_against_reference(scen, designs)
     with Evaluator(scen) as ev:
         sim = ev.evaluate(designs)
     assert sim.failure == (None,) * len(designs)

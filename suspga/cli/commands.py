@@ -17,7 +17,7 @@ import numpy as np
 
 from suspga import config, report
 from suspga.cli import output
-from suspga.cli.output import emit
+from suspga.cli.output import emit, gene_value
 from suspga.cli.signals import stop_status, supervised
 from suspga.config.scenario import Scenario
 from suspga.errors import InputError
@@ -159,10 +159,13 @@ def cmd_simulate(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
 
 def _scenario_header(out: IO[str], scen: Scenario) -> None:
     out.write(f"scenario  {scen.name}  ({scen.source})\n")
+    dt = scen.simulation.timestep_s
+    drives = ", ".join(
+        f"{(scen.at_speed(v).nstep - 1) * dt:.3f} s at {v:g} m/s" for v in scen.speeds
+    )
+    combine = f" ({scen.speed_combine} over the speeds)" if len(scen.speeds) > 1 else ""
     out.write(
-        f"road      {(scen.nstep - 1) * scen.simulation.timestep_s:.3f} s at "
-        f"{scen.speed_mps:g} m/s, dt {scen.simulation.timestep_s:g} s, "
-        f"{scen.simulation.integrator}"
+        f"road      {drives}{combine}, dt {dt:g} s, {scen.simulation.integrator}"
         + (f", tyre envelope {scen.road_envelope_m:g} m" if scen.road_envelope_m else "")
         + "\n"
     )
@@ -432,7 +435,7 @@ def cmd_landscape(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
         if ga is not None:
             rows.append(("GA", ga.best, ga.objective))
         for label, x, f in rows:
-            out.write(f"{label:<12}" + "".join(f"{v:>14,.1f}" for v in x) + f"{f:>14.6g}\n")
+            out.write(f"{label:<12}" + "".join(f"{gene_value(v):>14}" for v in x) + f"{f:>14.6g}\n")
         if ga is not None:
             out.write(
                 f"\nGA gap to the optimum: {100 * payload['ga']['gap']:.3f} % "
@@ -547,7 +550,7 @@ def cmd_inspect(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
         if info["best"]:
             out.write(
                 f"\nbest after {info['generations']} generations: "
-                + ", ".join(f"{k}={v:,.1f}" for k, v in info["best"].items())
+                + ", ".join(f"{k}={gene_value(v)}" for k, v in info["best"].items())
                 + f", objective {info['objective']:.6g}\n"
             )
 

@@ -26,12 +26,17 @@ def emit(
         table(out)
 
 
+def gene_value(value: float) -> str:
+    """A gene's value for people: thousands grouped from 100 up, 4 digits below."""
+    return f"{value:,.1f}" if abs(value) >= 100 else f"{value:.4g}"
+
+
 def design_table(out: IO[str], design: Mapping[str, float]) -> None:
     """One line per gene: name, value, unit, description."""
     width = max([5, *map(len, design)])
     for name, value in design.items():
         p = ALL_PARAMETERS[name]
-        text = f"{value:>14,.1f}" if abs(value) >= 100 else f"{value:>14.4g}"
+        text = f"{gene_value(value):>14}"
         out.write(f"  {name:<{width}} {text} {p.unit:<7} {p.description}\n")
 
 

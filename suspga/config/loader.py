@@ -38,12 +38,13 @@ from suspga.config.yaml_reader import Reader, number, safe_load
 from suspga.errors import InputError
 from suspga.optim.driver import STOP_DEFAULTS, StopRules
 from suspga.optim.ga import MODES, GAParams, default_population, params_for
-from suspga.optim.pareto import Constraint, ParetoSpec
+from suspga.optim.pareto import ParetoSpec
 from suspga.ride.objectives import (
     OBJECTIVES,
     PAPER_ALPHA,
     PAPER_LIMITS,
     PAPER_METRICS,
+    Constraint,
     ObjectiveSpec,
 )
 from suspga.roads import files as road_files
@@ -136,6 +137,7 @@ def from_mapping(data: Any, *, file: str = "<memory>", base_dir: Path = Path()) 
             "vehicle",
             "road",
             "speed",
+            "speed_combine",
             "simulation",
             "design",
             "objective",
@@ -168,9 +170,11 @@ def from_mapping(data: Any, *, file: str = "<memory>", base_dir: Path = Path()) 
     base.update(component_values)
     kind = composed_kind(kind.name, chosen)
 
-    speed = top.number("speed", positive=True)
-    if speed > 150:
-        raise top.error("speed", f"{speed:g} m/s is beyond any road vehicle (max 150)")
+    speeds = _speeds(top)
+    speed = speeds[0]
+    if len(speeds) == 1 and top.has("speed_combine"):
+        raise top.error("speed_combine", "only for a list of speeds")
+    speed_combine = top.choice("speed_combine", SPEED_COMBINES, "max")
 
     sim = Reader(
         top.raw("simulation", {}), file, "simulation", {"timestep", "integrator", "duration"}
@@ -227,6 +231,8 @@ def from_mapping(data: Any, *, file: str = "<memory>", base_dir: Path = Path()) 
         vehicle=base,
         road=road,
         speed_mps=speed,
+        speeds_mps=speeds if len(speeds) > 1 else (),
+        speed_combine=speed_combine,
         simulation=simulation,
         road_envelope_m=envelope,
         design=design,
@@ -481,7 +487,9 @@ def _design(data: Any, file: str, kind: Kind) -> tuple[Gene, ...]:
 
 
 def _objective(data: Any, file: str, kind: Kind) -> ObjectiveSpec:
-    r = Reader(data, file, "objective", {"kind", "alpha", "limits", "metric", "weights"})
+    r = Reader(
+        data, file, "objective", {"kind", "alpha", "limits", "metric", "weights", "constraints"}
+    )
     paper = PAPER_METRICS <= set(kind.metrics)  # the report's objective needs its metrics
     objective_kind = r.choice("kind", list(OBJECTIVES), "paper" if paper else "metric")
     if objective_kind == "paper" and not paper:
@@ -508,7 +516,12 @@ def _objective(data: Any, file: str, kind: Kind) -> ObjectiveSpec:
     elif objective_kind == "weighted":
         raise r.error("weights", "missing (metric -> weight)")
     return ObjectiveSpec(
-        kind=objective_kind, alpha=alpha, limits=limits, metric=metric, weights=weights
+        kind=objective_kind,
+        alpha=alpha,
+        limits=limits,
+        metric=metric,
+        weights=weights,
+        constraints=_constraints(r.raw("constraints", {}), file, "objective.constraints", kind),
     )
 
 
@@ -583,6 +596,22 @@ ALGORITHMS = ("ga", "nsga2")
 NSGA2_KEYS = {"population", "generations", "seed", "eta_crossover", "eta_mutation", "reference"}
 
 
+def _constraints(data: Any, file: str, key: str, kind: Kind) -> tuple[Constraint, ...]:
+    """``metric: {min: ..., max: ...}`` bounds."""
+    cons = Reader(data, file, key, set(kind.metrics))
+    constraints = []
+    for metric in cons.data:
+        bound = Reader(cons.raw(metric), file, cons.sub(metric), {"min", "max"})
+        low = bound.number("min") if bound.has("min") else None
+        high = bound.number("max") if bound.has("max") else None
+        if low is None and high is None:
+            raise cons.error(metric, "needs min, max or both")
+        if low is not None and high is not None and low > high:
+            raise cons.error(metric, f"min {low:g} is above max {high:g}")
+        constraints.append(Constraint(metric, low, high))
+    return tuple(constraints)
+
+
 def _pareto(top: Reader, file: str, kind: Kind) -> ParetoSpec:
     """The ``objectives``, ``constraints`` and ``nsga2`` sections of an NSGA-II study."""
     raw = top.raw("objectives")
@@ -599,17 +628,7 @@ def _pareto(top: Reader, file: str, kind: Kind) -> ParetoSpec:
             )
     if len(set(raw)) != len(raw):
         raise top.error("objectives", "names a metric twice")
-    cons = Reader(top.raw("constraints", {}), file, "constraints", set(kind.metrics))
-    constraints = []
-    for metric in cons.data:
-        bound = Reader(cons.raw(metric), file, f"constraints.{metric}", {"min", "max"})
-        low = bound.number("min") if bound.has("min") else None
-        high = bound.number("max") if bound.has("max") else None
-        if low is None and high is None:
-            raise cons.error(metric, "needs min, max or both")
-        if low is not None and high is not None and low > high:
-            raise cons.error(metric, f"min {low:g} is above max {high:g}")
-        constraints.append(Constraint(metric, low, high))
+    constraints = _constraints(top.raw("constraints", {}), file, "constraints", kind)
     r = Reader(top.raw("nsga2", {}), file, "nsga2", NSGA2_KEYS)
     reference = None
     if r.has("reference"):
@@ -632,8 +651,34 @@ def _pareto(top: Reader, file: str, kind: Kind) -> ParetoSpec:
     )
 
 
+SPEED_COMBINES = ("max", "mean")
+MAX_SPEEDS = 20
+
+
+def _speeds(top: Reader) -> tuple[float, ...]:
+    """``speed``: one speed (m/s), or a list of them driven as one study."""
+    raw = top.raw("speed")
+    if isinstance(raw, list):
+        if not raw or len(raw) > MAX_SPEEDS:
+            raise top.error("speed", f"give 1 to {MAX_SPEEDS} speeds, got {len(raw)}")
+        speeds = tuple(number(v, top, "speed", positive=True) for v in raw)
+        if len(set(speeds)) != len(speeds):
+            raise top.error("speed", "a speed is listed twice")
+    else:
+        speeds = (top.number("speed", positive=True),)
+    for v in speeds:
+        if v > 150:
+            raise top.error("speed", f"{v:g} m/s is beyond any road vehicle (max 150)")
+    return speeds
+
+
 def _check_run(scenario: Scenario, top: Reader, sim: Reader) -> None:
-    """Run length against the road, memory, and integrator stability."""
+    """Run length against the road, memory, and integrator stability, at every speed."""
+    for speed in scenario.speeds:
+        _check_speed(scenario.at_speed(speed), top, sim)
+
+
+def _check_speed(scenario: Scenario, top: Reader, sim: Reader) -> None:
     dt = scenario.simulation.timestep_s
     road_time = scenario.road.length_m / scenario.speed_mps
     if (

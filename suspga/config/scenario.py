@@ -8,7 +8,7 @@ MJCF text (``suspga.sim.model``), so a scenario pickles to any worker.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -100,7 +100,13 @@ class Scenario:
         vehicle: base parameter values, name -> SI value (``ms``, ``mus``, ``kt``, ``ct``,
             and ``ks``/``cs`` where the vehicle section gives them).
         road: the road.
-        speed_mps: vehicle speed, m/s.
+        speed_mps: vehicle speed, m/s (the first of ``speeds_mps``: the speed of the
+            run's logged responses and replay).
+        speeds_mps: every speed the study drives the road at, m/s, when it drives
+            several (empty: ``speed_mps`` alone; :attr:`speeds` has them all).
+        speed_combine: how a design's results at several speeds combine: ``max``
+            (its worst: the highest objective, the worst value of each metric) or
+            ``mean``.
         simulation: simulation settings.
         design: the genes, in file order.
         objective: the objective.
@@ -132,6 +138,8 @@ class Scenario:
     algorithm: str = "ga"
     pareto: ParetoSpec | None = None
     road_envelope_m: float = 0.0
+    speeds_mps: tuple[float, ...] = ()
+    speed_combine: str = "max"
     kind_name: str = "quarter_car"
     components: tuple[tuple[str, CornerSpec], ...] = ()
     mjcf_xml: str = field(default="", repr=False)
@@ -142,6 +150,15 @@ class Scenario:
         """The vehicle kind (its MJCF's declaration, read once when loading), with the
         scenario's nonlinear components (``vehicles.components.compose``)."""
         return composed_kind(self.kind_name, self.components)
+
+    def at_speed(self, speed_mps: float) -> Scenario:
+        """The same study driven at one speed only."""
+        return replace(self, speed_mps=speed_mps, speeds_mps=())
+
+    @property
+    def speeds(self) -> tuple[float, ...]:
+        """Every speed driven, m/s (the first is :attr:`speed_mps`)."""
+        return self.speeds_mps or (self.speed_mps,)
 
     @property
     def nstep(self) -> int:

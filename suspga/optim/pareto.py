@@ -26,17 +26,9 @@ from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
 
 from suspga.optim.problem import CachedObjective
 from suspga.optim.termination import GenerationStats, population_stats
+from suspga.ride.objectives import Constraint, violations
 
 FAILED = 1e30  # a failed design's objectives and constraint violation: worse than any
-
-
-@dataclass(frozen=True)
-class Constraint:
-    """A bound on a metric: ``low <= metric <= high`` (either may be None)."""
-
-    metric: str
-    low: float | None = None
-    high: float | None = None
 
 
 @dataclass(frozen=True)
@@ -75,16 +67,12 @@ def objective_matrix(
     give :data:`FAILED`.
     """
     f = np.array([[m[name] for name in spec.objectives] for m in metrics], dtype=float)
-    g = np.zeros((len(metrics), 0))
-    columns = []
-    for c in spec.constraints:
-        values = np.array([m[c.metric] for m in metrics], dtype=float)
-        if c.high is not None:
-            columns.append((values - c.high) / max(abs(c.high), 1e-300))
-        if c.low is not None:
-            columns.append((c.low - values) / max(abs(c.low), 1e-300))
-    if columns:
-        g = np.column_stack(columns)
+    names = {c.metric for c in spec.constraints}
+    g = violations(
+        {k: np.array([m[k] for m in metrics], dtype=float) for k in names},
+        spec.constraints,
+        len(metrics),
+    )
     bad = ~np.isfinite(f).all(axis=1) | ~np.isfinite(g).all(axis=1)
     f[bad] = FAILED
     g[bad] = FAILED

@@ -25,6 +25,33 @@ PAPER_METRICS = frozenset(
 
 
 @dataclass(frozen=True)
+class Constraint:
+    """A bound on a metric: ``low <= metric <= high`` (either may be None)."""
+
+    metric: str
+    low: float | None = None
+    high: float | None = None
+
+
+def violations(
+    metrics: Mapping[str, np.ndarray], constraints: tuple[Constraint, ...], n: int
+) -> np.ndarray:
+    """Each bound's violation relative to the bound (dimensionless, <= 0 where met),
+    (n, number of bounds), for n designs: constraints of different units weigh alike."""
+    columns = []
+    for c in constraints:
+        values = np.asarray(metrics[c.metric], dtype=float)
+        if c.high is not None:
+            columns.append((values - c.high) / max(abs(c.high), 1e-300))
+        if c.low is not None:
+            columns.append((c.low - values) / max(abs(c.low), 1e-300))
+    return np.column_stack(columns) if columns else np.zeros((n, 0))
+
+
+PENALTY = 1000.0  # a single objective's cost per unit of relative constraint violation
+
+
+@dataclass(frozen=True)
 class ObjectiveSpec:
     """Which objective, with its parameters.
 
@@ -35,6 +62,8 @@ class ObjectiveSpec:
             ``body_freq`` (Hz), ``susp_travel`` (m).
         metric: for ``kind: metric``, the metric to minimise.
         weights: for ``kind: weighted``, metric -> weight.
+        constraints: bounds on metrics, added to the objective as a static penalty
+            of :data:`PENALTY` per unit of relative violation (the report's way).
     """
 
     kind: str = "paper"
@@ -42,6 +71,7 @@ class ObjectiveSpec:
     limits: Mapping[str, float] = field(default_factory=lambda: dict(PAPER_LIMITS))
     metric: str = "wk_rms_body_accel"
     weights: Mapping[str, float] = field(default_factory=dict)
+    constraints: tuple[Constraint, ...] = ()
 
 
 def paper(metrics: Mapping[str, np.ndarray], spec: ObjectiveSpec) -> np.ndarray:
@@ -80,4 +110,7 @@ OBJECTIVES: dict[str, Callable[[Mapping[str, np.ndarray], ObjectiveSpec], np.nda
 def objective(metrics: Mapping[str, np.ndarray], spec: ObjectiveSpec) -> np.ndarray:
     """The objective of a batch, (n,); +inf where any metric it uses is NaN."""
     values = np.asarray(OBJECTIVES[spec.kind](metrics, spec), dtype=float)
+    if spec.constraints:
+        excess = np.maximum(violations(metrics, spec.constraints, len(values)), 0.0)
+        values = values + PENALTY * excess.sum(axis=1)
     return np.where(np.isnan(values), np.inf, values)

@@ -59,6 +59,18 @@ class Evaluator:
         pack_size: int | None = None,
     ):
         self.scenario = scenario
+        first, *others = scenario.speeds
+        # a study at several speeds: one evaluator per further speed, combined here
+        self._others = [
+            Evaluator(
+                scenario.at_speed(v),
+                threads=threads,
+                max_batch_bytes=max_batch_bytes,
+                pack_size=pack_size,
+            )
+            for v in others
+        ]
+        scenario = scenario.at_speed(first)
         self.model = build_model(scenario)
         self.road = scenario.road_input()
         packs = pack_layout_holds(self.model, build_pack(scenario, 2), 2)
@@ -85,6 +97,8 @@ class Evaluator:
 
     def close(self) -> None:
         self.simulator.close()
+        for other in self._others:
+            other.close()
 
     def responses(self, designs: Sequence[Mapping[str, float]]) -> Responses:
         """Time histories of a few designs (one chunk), for logs and figures."""
@@ -92,7 +106,13 @@ class Evaluator:
         return self.simulator.simulate_chunk(params)
 
     def evaluate(self, designs: Sequence[Mapping[str, float]]) -> Evaluation:
-        """Simulates and scores designs.
+        """Simulates and scores designs, at every speed of the scenario.
+
+        At several speeds a design's results combine by ``speed_combine``: ``max``
+        takes its highest objective and each metric's worst value over the speeds
+        (the lowest of a ``min_`` metric, the highest of any other), ``mean`` the
+        means; a design failed at any speed is failed. ``last_best`` holds the
+        first speed's responses.
 
         Args:
             designs: per design, gene name -> value (SI units).
@@ -100,6 +120,27 @@ class Evaluator:
         Returns:
             The designs' metrics and objective, in input order.
         """
+        first = self._evaluate_here(designs)
+        if not self._others:
+            return first
+        runs = [first, *(other.evaluate(designs) for other in self._others)]
+        combined = {}
+        for name in first.metrics:
+            stack = np.stack([r.metrics[name] for r in runs])
+            if self.scenario.speed_combine == "mean":
+                combined[name] = np.mean(stack, axis=0)
+            elif name.startswith("min_"):
+                combined[name] = np.min(stack, axis=0)
+            else:
+                combined[name] = np.max(stack, axis=0)
+        failure = tuple(
+            next((f for f in reasons if f is not None), None)
+            for reasons in zip(*(r.failure for r in runs), strict=True)
+        )
+        return Evaluation(designs=first.designs, metrics=combined, failure=failure)
+
+    def _evaluate_here(self, designs: Sequence[Mapping[str, float]]) -> Evaluation:
+        """The designs' metrics at this evaluator's own (first) speed."""
         params = [self.scenario.parameters(d) for d in designs]
         columns: dict[str, list[np.ndarray]] = {}
         failure: list[str | None] = []

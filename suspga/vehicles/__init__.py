@@ -13,7 +13,8 @@ from __future__ import annotations
 
 import importlib
 
-from suspga.vehicles.base import Kind
+from suspga.vehicles import components
+from suspga.vehicles.base import Kind, Parameter
 
 MODULES = ("quarter_car", "half_car", "quarter_car_seat")  # the registering line
 
@@ -23,6 +24,19 @@ KINDS: dict[str, Kind] = {
 }
 DEFAULT_KIND = "quarter_car"  # an MJCF that declares no kind
 
-# every kind's parameters and metrics: a name means the same in every kind
+# every kind's parameters and metrics, its corners' component ones included: a name
+# means the same in every kind
 ALL_PARAMETERS = {n: p for k in KINDS.values() for n, p in k.parameters.items()}
+ALL_PARAMETERS |= {
+    c.prefix + name: Parameter(c.prefix + name, c.prefix + name, unit, description, None)
+    for k in KINDS.values()
+    for c in k.corners
+    for name, (unit, description) in components.COMPONENT_PARAMETERS.items()
+}
 ALL_UNITS = {n: u for k in KINDS.values() for n, u in k.metrics.items()}
+ALL_UNITS |= {
+    c.prefix + name: unit
+    for k in KINDS.values()
+    for c in k.corners
+    for name, unit in components.METRICS.items()
+}

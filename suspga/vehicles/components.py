@@ -177,20 +177,20 @@ class CornerSpec:
         return self != CornerSpec()
 
 
-# parameter name (without the corner prefix) -> (unit, description, default)
-COMPONENT_PARAMETERS: dict[str, tuple[str, str, float]] = {
-    "bump_low": ("N.s/m", "damper bump (compression) slope below the knee", 0.0),
-    "bump_high": ("N.s/m", "damper bump slope beyond the knee", 0.0),
-    "rebound_low": ("N.s/m", "damper rebound (extension) slope below the knee", 0.0),
-    "rebound_high": ("N.s/m", "damper rebound slope beyond the knee", 0.0),
-    "knee": ("m/s", "damper knee velocity", 0.0),
-    "motion_ratio": ("-", "damper velocity over wheel velocity", 1.0),
-    "spring_k2": ("N/m^2", "progressive spring: force term k2*d^2 (d = compression)", 0.0),
-    "spring_k3": ("N/m^3", "progressive spring: force term k3*d^3", 0.0),
-    "bump_stop_clearance": ("m", "compression from ride height before the bump stop", 0.0),
-    "bump_stop_stiffness": ("N/m", "bump stop rate", 0.0),
-    "rebound_stop_clearance": ("m", "extension from ride height before the rebound stop", 0.0),
-    "rebound_stop_stiffness": ("N/m", "rebound stop rate", 0.0),
+# parameter name (without the corner prefix) -> (unit, description)
+COMPONENT_PARAMETERS: dict[str, tuple[str, str]] = {
+    "bump_low": ("N.s/m", "damper bump (compression) slope below the knee"),
+    "bump_high": ("N.s/m", "damper bump slope beyond the knee"),
+    "rebound_low": ("N.s/m", "damper rebound (extension) slope below the knee"),
+    "rebound_high": ("N.s/m", "damper rebound slope beyond the knee"),
+    "knee": ("m/s", "damper knee velocity"),
+    "motion_ratio": ("-", "damper velocity over wheel velocity (default 1)"),
+    "spring_k2": ("N/m^2", "progressive spring: force term k2*d^2 (d = compression)"),
+    "spring_k3": ("N/m^3", "progressive spring: force term k3*d^3"),
+    "bump_stop_clearance": ("m", "compression from ride height before the bump stop"),
+    "bump_stop_stiffness": ("N/m", "bump stop rate"),
+    "rebound_stop_clearance": ("m", "extension from ride height before the rebound stop"),
+    "rebound_stop_stiffness": ("N/m", "rebound stop rate"),
 }
 BILINEAR = ("bump_low", "bump_high", "rebound_low", "rebound_high", "knee")
 
@@ -479,7 +479,7 @@ def compose(kind: Any, components: tuple[tuple[str, CornerSpec], ...]) -> Any:
     metrics = dict(kind.metrics)
     for corner in corners:
         for name in parameter_names(chosen[corner.prefix]):
-            unit, description, _ = COMPONENT_PARAMETERS[name]
+            unit, description = COMPONENT_PARAMETERS[name]
             key = corner.prefix + name
             # a clearance or a progressive term may be 0 (the loader refuses < 0)
             signed = name.endswith("_clearance") or name.startswith("spring_k")

@@ -164,3 +164,36 @@ def quarter_car(
         susp_velocity_mps=(y[:, 1] - y[:, 3])[None],
         tire_load_n=(tyre + static)[None],
     )
+
+
+TIME_METRICS = ("airborne_time_s", "longest_airborne_s", "bump_stop_time_s", "rebound_stop_time_s")
+TOLERANCE = 0.005  # 0.5 %
+
+
+def agreement(
+    simulated: Mapping[str, float], reference: Mapping[str, float], *, dt: float, weight_n: float
+) -> dict[str, float]:
+    """Each metric's disagreement with the reference in units of its tolerance (<= 1
+    agrees): 0.5 % relative; times (counted in samples) within 4 samples, an edge
+    pair for each of two intervals; the minimum tyre load ratio and a stop's peak
+    force, which are 0 when the tyre lifts or the stop stays clear, within 0.5 % of
+    the static load (``weight_n``: the spring's, N) where they are near 0. Jerk is
+    left out: a point follower's road slope jumps, so its jerk has no converged peak
+    (docs/design.md)."""
+    out = {}
+    for name, r in reference.items():
+        s = simulated[name]
+        if name.endswith("_jerk"):
+            continue
+        base = name.removeprefix("front_").removeprefix("rear_")
+        if base in TIME_METRICS:
+            out[name] = abs(s - r) / (4 * dt)
+        elif base == "min_tire_load_ratio":
+            out[name] = abs(s - r) / max(TOLERANCE * abs(r), TOLERANCE)
+        elif base.endswith("_stop_force"):
+            out[name] = abs(s - r) / max(TOLERANCE * abs(r), TOLERANCE * weight_n)
+        elif r == 0.0:
+            out[name] = 0.0 if s == 0.0 else np.inf
+        else:
+            out[name] = abs(s / r - 1.0) / TOLERANCE
+    return out

@@ -1,5 +1,6 @@
 """Every shipped scenario loads, and MuJoCo agrees with its kind's exact reference on
-it: the midpoint design over the scenario's first two seconds."""
+it: the midpoint design over the scenario's first two seconds (a nonlinear one: over
+its whole road, against the scipy reference, at every speed)."""
 
 from __future__ import annotations
 
@@ -21,6 +22,8 @@ def test_shipped_scenario_agrees_with_the_exact_reference(path):
     short = dataclasses.replace(
         scen, simulation=dataclasses.replace(scen.simulation, duration_s=2.0)
     )
+    if scen.kind.components:  # its events lie further down its (short) road: all of it
+        short = scen
     worst = worst_against_exact(short, [{}])  # {}: every gene at its midpoint
     if not scen.road_envelope_m:
         # a point follower on a sampled road has no converged jerk peak (docs/design.md)

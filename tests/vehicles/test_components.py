@@ -20,10 +20,10 @@ from suspga.sim.model import build_model, model_xml
 from suspga.sim.rollout import BatchSimulator
 from suspga.vehicles import KINDS, nonlinear_reference
 from suspga.vehicles.components import CornerSpec, DamperCurve, Fitted, bilinear
-from tests.conftest import DATA, pothole_mapping, sine_mapping
+from suspga.vehicles.nonlinear_reference import TOLERANCE
+from tests.conftest import DATA, ROOT, pothole_mapping, sine_mapping, worst_against_reference
 
 BILINEAR = {"bump_low": 2500.0, "bump_high": 900.0, "rebound_low": 6000.0, "rebound_high": 2000.0}
-TIMES = ("airborne_time_s", "longest_airborne_s", "bump_stop_time_s", "rebound_stop_time_s")
 
 
 def summed(terms, v):
@@ -189,33 +189,12 @@ def reference_metrics(scen, design):
 
 
 def assert_matches_reference(scen, designs):
-    """Every metric within 0.5 % of the reference (jerk aside: a point follower's
-    road slope jumps); times counted in samples within 4 samples (an edge pair per
-    interval, two intervals), the minimum tyre load and a stop's peak force within
-    0.5 % of the static load where they are near 0."""
-    dt = scen.simulation.timestep_s
-    with Evaluator(scen) as ev:
-        sim = ev.evaluate(designs)
-    assert sim.failure == (None,) * len(designs)
-    worst = {}
-    for i, design in enumerate(designs):
-        _, ref = reference_metrics(scen, design)
-        for name, value in ref.items():
-            r, s = float(value[0]), float(sim.metrics[name][i])
-            if name.endswith("_jerk"):
-                continue
-            if name in TIMES:
-                error = abs(s - r) / (4 * dt)
-            elif name == "min_tire_load_ratio":  # 0 when the tyre lifts off
-                error = abs(s - r) / max(0.005 * abs(r), 0.005)
-            elif name.startswith("max_") and name.endswith("_stop_force"):
-                # a stop's peak force against the spring's static force
-                error = abs(s - r) / (0.005 * scen.parameters(design)["ms"] * 9.81)
-            else:
-                error = abs(s / r - 1.0) / 0.005
-            worst[name] = max(worst.get(name, 0.0), error)
-    failing = {k: round(v, 3) for k, v in worst.items() if v > 1.0}
+    """Every metric within its tolerance of the reference
+    (``nonlinear_reference.agreement``: 0.5 %, times within samples)."""
+    worst = worst_against_reference(scen, designs)
+    failing = {k: round(v / TOLERANCE, 3) for k, v in worst.items() if v > TOLERANCE}
     assert not failing, failing
+    assert len(worst) > 15  # every metric but jerk was compared
 
 
 DAMPER_DESIGNS = [
@@ -381,3 +360,35 @@ def test_damper_curve_extends_its_end_slopes():
     curve = DamperCurve(np.array([-1.0, 0.0, 2.0]), np.array([-10.0, 0.0, 4.0]))
     assert curve.force(np.array(-3.0)) == pytest.approx(-30.0)
     assert curve.force(np.array(5.0)) == pytest.approx(10.0)
+
+
+def test_shipped_pothole_scenario_matches_the_reference_at_each_speed():
+    shipped = config.load(ROOT / "scenarios" / "quarter_car_pothole.yaml")
+    designs = [
+        {"ks": 15000.0, "bump_low": 500.0, "rebound_low": 12000.0, "bump_stop_clearance": 0.01},
+        {"ks": 60000.0, "bump_low": 6000.0, "rebound_low": 1000.0, "bump_stop_clearance": 0.08},
+    ]
+    assert_matches_reference(shipped, designs)  # at each of its speeds
+
+
+@pytest.mark.parametrize("combine", ["max", "mean"])
+def test_several_speeds_combine_by_definition(combine):
+    data = pothole_mapping()
+    data["speed"], data["speed_combine"] = [10.0, 15.0, 20.0], combine
+    scen = config.from_mapping(data)
+    designs = [{"ks": 15000.0}, {"ks": 40000.0}]
+    with Evaluator(scen) as ev:
+        together = ev.evaluate(designs)
+    apart = []
+    for speed in (10.0, 15.0, 20.0):
+        with Evaluator(scen.at_speed(speed)) as ev:
+            apart.append(ev.evaluate(designs).metrics)
+    for name, values in together.metrics.items():
+        stack = np.array([m[name] for m in apart])
+        if combine == "mean":
+            expected = stack.mean(axis=0)
+        else:  # the worst: the lowest minimum tyre load, the highest of anything else
+            expected = stack.min(axis=0) if name.startswith("min_") else stack.max(axis=0)
+        np.testing.assert_allclose(values, expected, rtol=1e-12, err_msg=name)
+    # the speeds differ: the combination is no copy of one of them
+    assert not np.array_equal(apart[0]["airborne_time_s"], apart[2]["airborne_time_s"])
