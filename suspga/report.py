@@ -201,18 +201,26 @@ def response_figure(record: RunRecord, plot: Plot, path: Path) -> None:
         if series is None:
             continue
         color, name = styles[label]
-        genes = ", ".join(f"{k}={v:,.0f}" for k, v in _genes_of(record, label).items())
+        genes = ", ".join(
+            f"{k}={v:,.0f}" if abs(v) >= 100 else f"{k}={v:.4g}"
+            for k, v in _genes_of(record, label).items()
+        )
         for signal_name, style in zip(plot.signals, line_styles, strict=False):
             what = "" if len(plot.signals) == 1 else f"{kind.signal(signal_name).label}, "
             ax.plot(
-                series["t"],
+                series[plot.x] if plot.x else series["t"],
                 series[signal_name],
                 color=color,
-                ls=style,
+                # against another signal (a dyno curve): points, not chords between them
+                **({"ls": "none", "marker": ".", "ms": 2} if plot.x else {"ls": style}),
                 lw=1.0,
                 label=f"{what}{name} ({genes})",
             )
-    ax.set_xlabel("time (s)")
+    if plot.x:
+        x_signal = kind.signal(plot.x)
+        ax.set_xlabel(f"{x_signal.label} ({x_signal.unit})")
+    else:
+        ax.set_xlabel("time (s)")
     ax.set_ylabel(plot.title)
     ax.set_title(f"{record.scenario_name}: {plot.title}")
     ax.legend(loc="upper right", fontsize=8)

@@ -190,23 +190,17 @@ def worst_against_reference(scen: Scenario, designs: list[dict]) -> dict[str, fl
     from suspga.vehicles import nonlinear_reference as nr
 
     worst: dict[str, float] = {}
-    spec = dict(scen.kind.components)[""]
     for speed in scen.speeds:
         one = scen.at_speed(speed)
         with Evaluator(one) as ev:
             sim = ev.evaluate(designs)
         assert sim.failure == (None,) * len(designs)
-        t = one.road_input().time_s
         for i, design in enumerate(designs):
-            p = one.parameters(design)
-            ref = one.kind.ride_metrics(
-                nr.quarter_car(p, spec, one.road, speed, t), [p], body_freq=one.body_freq
-            )
             scores = nr.agreement(
                 sim.row(i),
-                {k: float(v[0]) for k, v in ref.items()},
+                nr.scenario_metrics(one, design),
                 dt=one.simulation.timestep_s,
-                weight_n=p["ms"] * 9.81,
+                weight_n=one.parameters(design)["ms"] * 9.81,
             )
             for name, score in scores.items():
                 worst[name] = max(worst.get(name, 0.0), score * nr.TOLERANCE)

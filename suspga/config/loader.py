@@ -32,7 +32,6 @@ from suspga.config.scenario import (
     Gene,
     Scenario,
     SimulationSpec,
-    composed_kind,
 )
 from suspga.config.yaml_reader import Reader, number, safe_load
 from suspga.errors import InputError
@@ -53,7 +52,7 @@ from suspga.roads.events import SHAPES, Event, EventRoad
 from suspga.roads.profile import UNITS_TO_M, ProfileRoad, Road, SineRoad
 from suspga.vehicles import DEFAULT_KIND, KINDS
 from suspga.vehicles.base import Kind, Parameter
-from suspga.vehicles.components import Fitted, corner_values, parameter_names
+from suspga.vehicles.components import Fitted, compose, corner_values, parameter_names
 
 INTEGRATOR_NAMES = ("implicitfast", "implicit", "euler", "rk4")
 MAX_STEPS = 5_000_000  # one design's run (about 0.6 GB of trajectory); beyond, a typo
@@ -168,7 +167,7 @@ def from_mapping(data: Any, *, file: str = "<memory>", base_dir: Path = Path()) 
             base[p.name] = _physical(veh, key, veh.number(key, positive=not p.signed), p)
     chosen, component_values = read_corners(veh, kind.corners, base_dir)
     base.update(component_values)
-    kind = composed_kind(kind.name, chosen)
+    kind = compose(kind, chosen)
 
     speeds = _speeds(top)
     speed = speeds[0]

@@ -21,17 +21,6 @@ from suspga.vehicles import KINDS
 from suspga.vehicles.base import Kind
 from suspga.vehicles.components import CornerSpec, compose
 
-_COMPOSED: dict[tuple[str, tuple], Kind] = {}
-
-
-def composed_kind(name: str, components: tuple[tuple[str, CornerSpec], ...]) -> Kind:
-    """The kind ``name`` with ``components`` (one object per choice, kept)."""
-    key = (name, components)
-    if key not in _COMPOSED:
-        _COMPOSED[key] = compose(KINDS[name], components)
-    return _COMPOSED[key]
-
-
 MAX_POPULATION = 100_000
 MAX_GENERATIONS = 100_000
 
@@ -149,7 +138,7 @@ class Scenario:
     def kind(self) -> Kind:
         """The vehicle kind (its MJCF's declaration, read once when loading), with the
         scenario's nonlinear components (``vehicles.components.compose``)."""
-        return composed_kind(self.kind_name, self.components)
+        return compose(KINDS[self.kind_name], self.components)
 
     def at_speed(self, speed_mps: float) -> Scenario:
         """The same study driven at one speed only."""

@@ -145,7 +145,8 @@ def _responses(
                 for other in ("harder", "softer")
                 for name, label in labels.items()
             ]
-        panels[f"Plot!{plot.key}"] = _plot(plot.title, series)
+        x_path = f"{best}.{plot.x}" if plot.x else None
+        panels[f"Plot!{plot.key}"] = _plot(plot.title, series, x_path)
     return panels
 
 

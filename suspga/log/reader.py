@@ -20,7 +20,7 @@ from mcap.stream_reader import StreamReader
 
 from suspga.errors import InputError
 from suspga.log.schema import METADATA, RESPONSE_LABELS, SCHEMA_VERSION
-from suspga.vehicles import KINDS
+from suspga.vehicles import KINDS, components
 from suspga.vehicles.base import Kind
 
 
@@ -77,8 +77,9 @@ class RunRecord:
 
     @property
     def kind(self) -> Kind:
-        """The vehicle kind the run simulated, as its metadata records it. A version-1
-        log recorded none: its parameter set tells (only the half car has ``iy``)."""
+        """The vehicle kind the run simulated, with its nonlinear components, as its
+        metadata records them. A version-1 log recorded no kind: its parameter set tells
+        (only the half car has ``iy``)."""
         name = self.metadata.get("kind")
         if name is None:
             name = (
@@ -91,7 +92,8 @@ class RunRecord:
                 f"the log's vehicle kind {name!r} is unknown here (known: {', '.join(KINDS)})",
                 file=str(self.path),
             )
-        return KINDS[name]
+        chosen = components.from_json(self.metadata.get("components", "[]"))
+        return components.compose(KINDS[name], chosen)
 
 
 def read_log(path: Path) -> RunRecord:

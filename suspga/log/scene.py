@@ -64,13 +64,36 @@ def frames(rig: Rig, road: RoadInput, start_ns: int):
             _line_entity(
                 f"spring_{i}",
                 _coil(float(s.x[k]), float(s.low[k]), float(s.high[k])),
-                (0.85, 0.6, 0.2),
+                STOP_RGB if s.engaged is not None and s.engaged[k] else SPRING_RGB,
                 0.06,
                 stamp,
             )
             for i, s in enumerate(rig.springs)
         ]
+        coils += [
+            _contact_entity(name, float(x[k]), float(z[k]), rig.airborne[name][k], road, stamp)
+            for name, x, z in rig.wheels
+            if name in rig.airborne
+        ]
         yield MOVING, t_ns, fm.SceneUpdate(entities=coils)
+
+
+SPRING_RGB = (0.85, 0.6, 0.2)
+STOP_RGB = (0.85, 0.1, 0.1)  # a spring whose bump or rebound stop is engaged
+AIR_RGB = (0.9, 0.1, 0.1)  # the gap under a wheel off the road
+
+
+def _contact_entity(
+    wheel: str, x: float, z: float, airborne: bool, road: RoadInput, stamp: fm.Timestamp
+) -> fm.SceneEntity:
+    """Under a wheel: its contact patch on the road (dark), or, when the tyre is off
+    the road, a red line across the gap from the road up to the wheel."""
+    ground = float(np.interp(x, road.distance_m, road.elevation_m))
+    if airborne:
+        points = [fm.Point3(x=x, y=0.0, z=ground), fm.Point3(x=x, y=0.0, z=z - WHEEL_RADIUS_M)]
+        return _line_entity(f"contact_{wheel}", points, AIR_RGB, 0.05, stamp)
+    points = [fm.Point3(x=x - 0.1, y=0.0, z=ground), fm.Point3(x=x + 0.1, y=0.0, z=ground)]
+    return _line_entity(f"contact_{wheel}", points, (0.1, 0.1, 0.1), 0.05, stamp)
 
 
 def _stamp(t_ns: int) -> fm.Timestamp:

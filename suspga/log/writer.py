@@ -60,6 +60,7 @@ from suspga.optim.problem import Record
 from suspga.optim.termination import GenerationStats
 from suspga.roads.profile import RoadInput, as_profile
 from suspga.sim.model import model_xml
+from suspga.vehicles import components
 from suspga.vehicles.base import Responses
 
 RESPONSE_RATE_HZ = 200.0  # response samples in the log; the metrics use every step
@@ -170,6 +171,7 @@ class RunLog:
         meta = {
             "schema_version": str(SCHEMA_VERSION),
             "kind": scen.kind.name,
+            "components": components.to_json(scen.components),
             "scenario": scen.name,
             "scenario_file": scen.source,
             "scenario_resolved": json.dumps(_jsonable(scen.raw)),

@@ -84,6 +84,13 @@ def vehicle_spec(scen: Scenario) -> mujoco.MjSpec:
             objtype=mujoco.mjtObj.mjOBJ_JOINT,
             objname=corner.joint,
         )
+        if chosen.damper != "linear":
+            model_spec.add_sensor(
+                name=corner.damper_sensor,
+                type=mujoco.mjtSensor.mjSENS_JOINTACTFRC,
+                objtype=mujoco.mjtObj.mjOBJ_JOINT,
+                objname=corner.joint,
+            )
         model_spec.add_sensor(
             name=corner.tyre_sensor,
             type=mujoco.mjtSensor.mjSENS_ACTUATORFRC,

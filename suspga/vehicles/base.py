@@ -243,6 +243,8 @@ class Plot:
         signals: names of the :class:`Signal` s drawn.
         compared: also draw the comparison designs (harder, softer) when the log has them.
         road: also draw the road elevation (a displacement plot).
+        x: the signal on the horizontal axis (a damper's velocity, for its dyno
+            curve); None: time.
     """
 
     key: str
@@ -250,6 +252,7 @@ class Plot:
     signals: tuple[str, ...]
     compared: bool = False
     road: bool = False
+    x: str | None = None
 
 
 @dataclass(frozen=True)
@@ -283,21 +286,25 @@ class Spring:
         x: (nstep,) position along the road, m.
         low: (nstep,) lower end's height, m.
         high: (nstep,) upper end's height, m.
+        engaged: (nstep,) whether a stop beside it is engaged (drawn red), or None.
     """
 
     x: np.ndarray
     low: np.ndarray
     high: np.ndarray
+    engaged: np.ndarray | None = None
 
 
 @dataclass(frozen=True)
 class Rig:
     """How one design's replay is drawn: boxes, wheels (frame, x (nstep,), centre
-    height (nstep,)) and springs, all in the world frame."""
+    height (nstep,)) and springs, all in the world frame; ``airborne``: wheel frame ->
+    (nstep,) whether its tyre is off the road (the gap is drawn red)."""
 
     boxes: tuple[Box, ...]
     wheels: tuple[tuple[str, np.ndarray, np.ndarray], ...]
     springs: tuple[Spring, ...]
+    airborne: Mapping[str, np.ndarray] = dataclasses.field(default_factory=dict)
 
 
 WHEEL_RADIUS_M = 0.3  # as in the shipped MJCFs and as drawn

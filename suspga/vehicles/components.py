@@ -29,14 +29,15 @@ height. Arrays are numpy, SI units.
 
 from __future__ import annotations
 
+import json
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import asdict, dataclass, field, replace
 from typing import Any
 
 import numpy as np
 
 from suspga.ride import statistics as st
-from suspga.vehicles.base import GRAVITY_MPS2, Parameter
+from suspga.vehicles.base import GRAVITY_MPS2, Parameter, Plot, Signal
 
 BAND_M = 1e3  # the far edge of a one-sided stop's dead band: never reached
 DAMPER_KINDS = ("linear", "bilinear", "table")
@@ -125,6 +126,9 @@ class Corner:
             ride height (n, nstep) m, its rate (n, nstep) m/s, total tyre force (n,
             nstep) N, static tyre load (n,) N), read from the sensors named
             :attr:`velocity_sensor` and :attr:`tyre_sensor`.
+        fields: the responses attributes holding its (suspension velocity, total tyre
+            force, damper force) read from those sensors and :attr:`damper_sensor`.
+        index: its place among the kind's replay springs and wheels.
     """
 
     prefix: str
@@ -134,11 +138,19 @@ class Corner:
     cs: str
     static_load: Callable[[Mapping[str, float]], float]
     responses: Callable[[Any], tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]
+    fields: tuple[str, str, str]
+    index: int = 0
 
     @property
     def velocity_sensor(self) -> str:
         """The ``jointvel`` sensor the builder adds on its suspension joint."""
         return self.prefix + "susp_vel"
+
+    @property
+    def damper_sensor(self) -> str:
+        """The ``jointactfrc`` sensor the builder adds for a nonlinear damper: the sum
+        of its segments' forces on the joint (minus the damper force)."""
+        return self.prefix + "damper_force"
 
     @property
     def tyre_sensor(self) -> str:
@@ -467,25 +479,65 @@ def corner_metrics(
     return {corner.prefix + k: v for k, v in out.items()}
 
 
+_COMPOSED: dict[tuple[str, tuple], Any] = {}
+
+
 def compose(kind: Any, components: tuple[tuple[str, CornerSpec], ...]) -> Any:
     """The kind with a scenario's nonlinear components: their parameters (usable as
-    genes), the velocity sensors the builder adds, and the component metrics beside
-    the kind's own. No components: the kind itself."""
+    genes), the sensors the builder adds, the component metrics beside the kind's own,
+    their signals and plots (total tyre force; the damper's force against its velocity,
+    the dyno view) and a replay that marks a wheel off the road and a stop engaged. No
+    components: the kind itself. One object per choice (kept)."""
     chosen = {prefix: spec for prefix, spec in components if spec.nonlinear}
     if not chosen:
         return kind
+    key = (kind.name, tuple(sorted(chosen.items())))
+    if key not in _COMPOSED:
+        _COMPOSED[key] = _compose(kind, chosen)
+    return _COMPOSED[key]
+
+
+def _compose(kind: Any, chosen: dict[str, CornerSpec]) -> Any:
     corners = [c for c in kind.corners if c.prefix in chosen]
     parameters = dict(kind.parameters)
     metrics = dict(kind.metrics)
+    sensors = list(kind.sensors)
+    signals, plots = list(kind.signals), list(kind.plots)
     for corner in corners:
-        for name in parameter_names(chosen[corner.prefix]):
+        spec = chosen[corner.prefix]
+        for name in parameter_names(spec):
             unit, description = COMPONENT_PARAMETERS[name]
             key = corner.prefix + name
             # a clearance or a progressive term may be 0 (the loader refuses < 0)
             signed = name.endswith("_clearance") or name.startswith("spring_k")
             parameters[key] = Parameter(key, key, unit, description, None, signed=signed)
         metrics.update({corner.prefix + k: u for k, u in METRICS.items()})
-    base_metrics = kind.ride_metrics
+        sensors += [corner.velocity_sensor, corner.tyre_sensor]
+        velocity, tyre, damper = corner.fields
+        where = corner.prefix.rstrip("_").replace("_", " ")
+        where = f"{where} " if where else ""
+        signals += [
+            Signal(corner.prefix + "susp_vel", velocity, "m/s", f"{where}suspension velocity"),
+            Signal(corner.prefix + "tire_load", tyre, "N", f"{where}total tyre force"),
+        ]
+        plots.append(
+            Plot(corner.prefix + "tire_load", _sentence(f"{where}total tyre force (N)"),
+                 (corner.prefix + "tire_load",))
+        )  # fmt: skip
+        if spec.damper != "linear":
+            sensors.append(corner.damper_sensor)
+            signals.append(
+                Signal(corner.prefix + "damper_force", damper, "N", f"{where}damper force")
+            )
+            plots.append(
+                Plot(
+                    corner.prefix + "dyno",
+                    _sentence(f"{where}damper force (N) against its velocity (m/s)"),
+                    (corner.prefix + "damper_force",),
+                    x=corner.prefix + "susp_vel",
+                )
+            )
+    base_metrics, base_rig = kind.ride_metrics, kind.rig
 
     def ride_metrics(responses: Any, params: Sequence[Mapping[str, float]], **kw: Any) -> dict:
         out = base_metrics(responses, params, **kw)
@@ -493,14 +545,50 @@ def compose(kind: Any, components: tuple[tuple[str, CornerSpec], ...]) -> Any:
             out.update(corner_metrics(corner, chosen[corner.prefix], responses, params))
         return st.blank_failed(out, responses.failure)
 
+    def rig(responses: Any, index: int, params: Mapping[str, float], x_m: np.ndarray) -> Any:
+        drawn = base_rig(responses, index, params, x_m)
+        springs, airborne = list(drawn.springs), dict(drawn.airborne)
+        for corner in corners:
+            travel, _, tyre, static = corner.responses(responses)
+            fitted = Fitted(chosen[corner.prefix], corner_values(corner, params))
+            bump, rebound = fitted.stop_force(travel[index])
+            s = springs[corner.index]
+            springs[corner.index] = replace(s, engaged=(bump > 0) | (rebound > 0))
+            wheel = drawn.wheels[corner.index][0]
+            airborne[wheel] = tyre[index] <= AIRBORNE_RATIO * static[index]
+        return replace(drawn, springs=tuple(springs), airborne=airborne)
+
     return replace(
         kind,
         parameters=parameters,
         metrics=metrics,
-        sensors=(
-            *kind.sensors,
-            *(name for c in corners for name in (c.velocity_sensor, c.tyre_sensor)),
-        ),
+        sensors=tuple(sensors),
         ride_metrics=ride_metrics,
+        signals=tuple(signals),
+        plots=tuple(plots),
+        rig=rig,
         components=tuple(sorted(chosen.items())),
     )
+
+
+def _sentence(text: str) -> str:
+    return text[:1].upper() + text[1:]
+
+
+def to_json(components: tuple[tuple[str, CornerSpec], ...]) -> str:
+    """The components as JSON (a log's metadata)."""
+    return json.dumps([[prefix, asdict(spec)] for prefix, spec in components])
+
+
+def from_json(text: str) -> tuple[tuple[str, CornerSpec], ...]:
+    """Components from :func:`to_json`."""
+    out = []
+    for prefix, fields in json.loads(text):
+        table = fields.pop("table")
+        out.append(
+            (
+                prefix,
+                CornerSpec(**fields, table=None if table is None else tuple(map(tuple, table))),
+            )
+        )
+    return tuple(out)

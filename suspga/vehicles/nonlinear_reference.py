@@ -197,3 +197,13 @@ def agreement(
         else:
             out[name] = abs(s / r - 1.0) / TOLERANCE
     return out
+
+
+def scenario_metrics(scen: Any, design: Mapping[str, float]) -> dict[str, float]:
+    """The reference's metrics of one design of a one-speed quarter-car scenario
+    (``config.Scenario.at_speed``), name -> value."""
+    p = scen.parameters(design)
+    spec = dict(scen.kind.components)[""]
+    responses = quarter_car(p, spec, scen.road, scen.speed_mps, scen.road_input().time_s)
+    metrics = scen.kind.ride_metrics(responses, [p], body_freq=scen.body_freq)
+    return {k: float(v[0]) for k, v in metrics.items()}

@@ -90,6 +90,8 @@ class QuarterCarResponses(BatchRows):
             (a scenario with nonlinear components), else None.
         tire_load_n: total tyre force at each sample time (the tyre actuator's), N,
             when the model records it (as ``susp_velocity_mps``), else None.
+        damper_force_n: a nonlinear damper's force (N, + = resisting extension) when
+            the model records it, else None.
     """
 
     time_s: np.ndarray
@@ -103,6 +105,7 @@ class QuarterCarResponses(BatchRows):
     failure: tuple[str | None, ...]
     susp_velocity_mps: np.ndarray | None = None
     tire_load_n: np.ndarray | None = None
+    damper_force_n: np.ndarray | None = None
 
 
 def extract(r: Readout) -> QuarterCarResponses:
@@ -124,6 +127,7 @@ def extract(r: Readout) -> QuarterCarResponses:
         failure=r.failure,
         susp_velocity_mps=r.value("susp_vel") if "susp_vel" in r.slices else None,
         tire_load_n=r.value("tire_load") if "tire_load" in r.slices else None,
+        damper_force_n=-r.value("damper_force") if "damper_force" in r.slices else None,
     )
 
 
@@ -132,7 +136,18 @@ def corner_responses(r: QuarterCarResponses) -> tuple[np.ndarray, ...]:
     return r.susp_travel_m, r.susp_velocity_mps, r.tire_load_n, r.static_tire_force_n
 
 
-CORNERS = (Corner("", "suspension", "tire", "ks", "cs", static_weight("ms"), corner_responses),)
+CORNERS = (
+    Corner(
+        "",
+        "suspension",
+        "tire",
+        "ks",
+        "cs",
+        static_weight("ms"),
+        corner_responses,
+        ("susp_velocity_mps", "tire_load_n", "damper_force_n"),
+    ),
+)
 
 
 def body_frequencies_hz(

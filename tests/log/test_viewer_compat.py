@@ -17,7 +17,14 @@ import pytest
 from mcap.reader import make_reader
 from mcap_protobuf.decoder import DecoderFactory
 
-from tests.conftest import DATA, half_mapping, run_cli, sine_mapping, write_scenario
+from tests.conftest import (
+    DATA,
+    half_mapping,
+    pothole_mapping,
+    run_cli,
+    sine_mapping,
+    write_scenario,
+)
 
 
 def viewer_schema_problems(schema: dict, where: str = "") -> list[str]:
@@ -88,7 +95,8 @@ def _json_schemas(log: Path) -> dict[str, dict]:
 
 @pytest.fixture(scope="module")
 def logs(tmp_path_factory) -> dict[str, Path]:
-    """A quarter-car GA log, a quarter-car NSGA-II log and a half-car GA log."""
+    """A quarter-car GA log, a quarter-car NSGA-II log, a half-car GA log and a GA log
+    of the nonlinear quarter car over a pothole."""
     folder = tmp_path_factory.mktemp("viewer")
     short = {"road__length": 48.8}
     cases = {
@@ -103,6 +111,8 @@ def logs(tmp_path_factory) -> dict[str, Path]:
         "half_car": half_mapping(ga={"population": 6, "generations": 2, "seed": 1}),
     }
     cases["half_car"]["road"]["length"] = 40.0
+    cases["pothole"] = pothole_mapping()
+    cases["pothole"]["ga"] = {"population": 6, "generations": 2, "seed": 1}
     logs = {}
     for name, data in cases.items():
         path = write_scenario(folder, data, f"{name}.yaml")
@@ -112,7 +122,7 @@ def logs(tmp_path_factory) -> dict[str, Path]:
     return logs
 
 
-@pytest.mark.parametrize("name", ["ga", "nsga2", "half_car"])
+@pytest.mark.parametrize("name", ["ga", "nsga2", "half_car", "pothole"])
 def test_every_channel_of_a_log_parses_in_the_viewer(logs, name):
     schemas = _json_schemas(logs[name])
     assert {"/suspga/individual", "/suspga/generation"} <= set(schemas)
@@ -145,7 +155,11 @@ def _latest_before(log: Path, topics: list[str], time_ns: int) -> dict:
 
 @pytest.mark.parametrize(
     ("name", "frames"),
-    [("ga", {"body", "wheel"}), ("half_car", {"body", "front_wheel", "rear_wheel"})],
+    [
+        ("ga", {"body", "wheel"}),
+        ("half_car", {"body", "front_wheel", "rear_wheel"}),
+        ("pothole", {"body", "wheel", "contact_wheel"}),
+    ],
 )
 def test_the_car_survives_a_seek(logs, name, frames):
     log = logs[name]
@@ -167,7 +181,7 @@ def test_the_car_survives_a_seek(logs, name, frames):
         assert "ground" in transforms
 
 
-@pytest.mark.parametrize("name", ["ga", "nsga2", "half_car"])
+@pytest.mark.parametrize("name", ["ga", "nsga2", "half_car", "pothole"])
 def test_every_layout_panel_has_a_title_the_viewer_shows(logs, name, tmp_path):
     out = tmp_path / "layout.json"
     status, _, err = run_cli(["layout", "--for", str(logs[name]), "--out", str(out)])

@@ -12,14 +12,13 @@ import pytest
 
 from suspga import config
 from suspga.config.components import read_damper_table
-from suspga.config.scenario import composed_kind
 from suspga.errors import InputError
 from suspga.sim.equilibrium import static_equilibrium
 from suspga.sim.evaluation import Evaluator
 from suspga.sim.model import build_model, model_xml
 from suspga.sim.rollout import BatchSimulator
 from suspga.vehicles import KINDS, nonlinear_reference
-from suspga.vehicles.components import CornerSpec, DamperCurve, Fitted, bilinear
+from suspga.vehicles.components import CornerSpec, DamperCurve, Fitted, bilinear, compose
 from suspga.vehicles.nonlinear_reference import TOLERANCE
 from tests.conftest import DATA, ROOT, pothole_mapping, sine_mapping, worst_against_reference
 
@@ -179,13 +178,11 @@ def test_bilinear_with_one_slope_is_the_linear_damper():
         np.testing.assert_allclose(x.metrics[name], y.metrics[name], rtol=1e-9, err_msg=name)
 
 
-def reference_metrics(scen, design):
-    p = scen.parameters(design)
+def reference_responses(scen, design):
     spec = dict(scen.kind.components)[""]
-    r = nonlinear_reference.quarter_car(
-        p, spec, scen.road, scen.speed_mps, scen.road_input().time_s
+    return nonlinear_reference.quarter_car(
+        scen.parameters(design), spec, scen.road, scen.speed_mps, scen.road_input().time_s
     )
-    return r, scen.kind.ride_metrics(r, [p], body_freq=scen.body_freq)
 
 
 def assert_matches_reference(scen, designs):
@@ -313,7 +310,7 @@ def test_lift_off_and_touchdown_within_one_timestep():
     with Evaluator(scen) as ev:
         for design in LIFT_DESIGNS:
             sim = ev.responses([design])
-            ref, _ = reference_metrics(scen, design)
+            ref = reference_responses(scen, design)
             (s0, s1), (r0, r1) = airborne_edges(sim, t), airborne_edges(ref, t)
             assert len(s0) == len(r0)
             np.testing.assert_allclose(s0, r0, atol=dt + 1e-12)
@@ -349,7 +346,7 @@ def test_packed_rollouts_are_bit_identical(threads):
 
 def test_composed_kind_is_shared_and_adds_its_metrics():
     scen = pothole()
-    assert scen.kind is composed_kind("quarter_car", scen.components)
+    assert scen.kind is compose(KINDS["quarter_car"], scen.components)  # one per choice
     for name in ("min_tire_load_ratio", "airborne_time_s", "max_abs_damper_force"):
         assert name in scen.kind.metrics
     assert "bump_low" in scen.kind.parameters
