@@ -26,8 +26,10 @@ import numpy as np
 from _timing import Report
 
 from suspga import config
+from suspga.config.components import section_keys
 from suspga.sim.evaluation import Evaluator
 from suspga.study import run_study
+from suspga.vehicles import KINDS
 from suspga.vehicles import nonlinear_reference as nr
 
 
@@ -36,14 +38,14 @@ def linear_twin(scen: config.Scenario, cs: float) -> config.Scenario:
     speed only."""
     data = {k: v for k, v in scen.raw.items() if k != "speed_combine"}
     data["speed"] = scen.speed_mps
-    vehicle = {
-        k: v
-        for k, v in data["vehicle"].items()
-        if k not in ("damper", "spring", "bump_stop", "rebound_stop", "tire")
-    }
-    data["vehicle"] = {**vehicle, "suspension_damping": cs}
-    data["design"] = {"ks": data["design"]["ks"]}
-    data["objective"] = {"kind": "metric", "metric": "wk_rms_body_accel"}
+    linear = KINDS[scen.kind_name]
+    sections = section_keys(linear.corners)
+    vehicle = {k: v for k, v in data["vehicle"].items() if k not in sections}
+    for corner in linear.corners:  # a linear damper where a nonlinear one was
+        vehicle[linear.parameters[corner.cs].key] = cs
+    data["vehicle"] = vehicle
+    data["design"] = {k: v for k, v in data["design"].items() if k in linear.parameters}
+    data["objective"] = {"kind": "metric", "metric": linear.default_metric}
     return config.from_mapping(data, file=scen.source, base_dir=scen.model_path.parent)
 
 
@@ -54,7 +56,7 @@ def cost(scen: config.Scenario, designs: list[dict], repeat: int, out: Report) -
     steps = len(designs) * one.nstep
     times: dict[str, list[float]] = {"linear": [], "nonlinear": []}
     with Evaluator(twin, threads=1) as lin, Evaluator(one, threads=1) as non:
-        ks_only = [{"ks": d["ks"]} for d in designs]
+        ks_only = [{k: v for k, v in d.items() if k in twin.kind.parameters} for d in designs]
         lin.evaluate(ks_only), non.evaluate(designs)  # warm: buffers, packs
         for _ in range(repeat):
             for name, ev, ds in (("linear", lin, ks_only), ("nonlinear", non, designs)):
@@ -73,22 +75,27 @@ def cost(scen: config.Scenario, designs: list[dict], repeat: int, out: Report) -
 
 
 def sweep(scen: config.Scenario, designs: list[dict], steps: list[float], out: Report) -> None:
-    """Worst agreement score per integrator and timestep; the largest that holds."""
+    """Worst agreement score per integrator and timestep; the largest that holds. The
+    reference is computed once per timestep (its output grid) for every integrator."""
     out.print(
         f"timesteps: worst disagreement over {len(designs)} designs x {len(scen.speeds)} speeds"
     )
-    out.print(f"  {'integrator':<13}{'dt (ms)':>8}{'worst':>8}  metric")
-    for integrator in ("rk4", "implicitfast", "euler"):
-        holds = None
-        for dt in steps:
+    rows: dict[str, list[tuple[float, float, str]]] = {}
+    for dt in steps:
+        at_dt = dataclasses.replace(
+            scen, simulation=dataclasses.replace(scen.simulation, timestep_s=dt)
+        )
+        refs = {
+            (speed, i): nr.scenario_metrics(at_dt.at_speed(speed), design)
+            for speed in scen.speeds
+            for i, design in enumerate(designs)
+        }
+        for integrator in ("rk4", "implicitfast", "euler"):
             trial = dataclasses.replace(
-                scen,
-                simulation=dataclasses.replace(
-                    scen.simulation, timestep_s=dt, integrator=integrator
-                ),
+                at_dt, simulation=dataclasses.replace(at_dt.simulation, integrator=integrator)
             )
             if dt >= config.max_stable_timestep(trial):
-                out.print(f"  {integrator:<13}{dt * 1e3:8.3g}  unstable for the stiffest design")
+                rows.setdefault(integrator, []).append((dt, np.inf, "unstable"))
                 continue
             worst, metric = 0.0, ""
             for speed in trial.speeds:
@@ -98,19 +105,22 @@ def sweep(scen: config.Scenario, designs: list[dict], steps: list[float], out: R
                 for i, design in enumerate(designs):
                     scores = nr.agreement(
                         sim.row(i),
-                        nr.scenario_metrics(one, design),
+                        refs[(speed, i)],
                         dt=dt,
                         weight_n=one.parameters(design)["ms"] * 9.81,
                     )
                     name = max(scores, key=scores.get)
                     if scores[name] > worst:
                         worst, metric = scores[name], f"{name} at {speed:g} m/s"
+            rows.setdefault(integrator, []).append((dt, worst, metric))
+    out.print(f"  {'integrator':<13}{'dt (ms)':>8}{'worst':>8}  metric")
+    for integrator, results in rows.items():
+        for dt, worst, metric in results:
             out.print(f"  {integrator:<13}{dt * 1e3:8.3g}{worst:8.2f}  {metric}")
-            if worst <= 1.0:
-                holds = dt if holds is None else max(holds, dt)
+        holding = [dt for dt, worst, _ in results if worst <= 1.0]
         out.print(
             f"  {integrator}: largest timestep that holds: "
-            + (f"{holds * 1e3:g} ms" if holds else "none of these")
+            + (f"{max(holding) * 1e3:g} ms" if holding else "none of these")
         )
     out.print()
 
@@ -124,7 +134,8 @@ def study(scen: config.Scenario, out: Report) -> None:
     out.print(
         f"study ({scen.algorithm}, seed {scen.ga.seed}, defaults): {wall:.1f} s, "
         f"{r.simulations} simulations, stopped: {r.stop_reason}\n  best {best}; "
-        f"objective {r.objective:.5g}, in the air {result.metrics['airborne_time_s']:.4g} s"
+        f"objective {r.objective:.5g}; in the air "
+        + ", ".join(f"{k} {v:.4g} s" for k, v in result.metrics.items() if "airborne_time" in k)
     )
 
 
@@ -133,6 +144,7 @@ def main() -> None:
     parser.add_argument("scenario", nargs="?", default="scenarios/quarter_car_pothole.yaml")
     parser.add_argument("--repeat", type=int, default=5)
     parser.add_argument("--designs", type=int, default=100, help="designs in the cost run")
+    parser.add_argument("--checked", type=int, default=5, help="designs in the timestep sweep")
     parser.add_argument("--steps", type=float, nargs="+", default=[0.00025, 0.0005, 0.001, 0.002])
     parser.add_argument("--docs", action="store_true", help="also write docs/performance.md")
     args = parser.parse_args()
@@ -146,7 +158,8 @@ def main() -> None:
         {g.name: float(rng.uniform(g.low, g.high)) for g in genes} for _ in range(args.designs)
     ]
     cost(scen, seeded, args.repeat, out)
-    sweep(scen, [{g.name: g.midpoint for g in genes}, *seeded[:4]], args.steps, out)
+    checked = [{g.name: g.midpoint for g in genes}, *seeded[: args.checked - 1]]
+    sweep(scen, checked, args.steps, out)
     study(scen, out)
     out.write_docs(args.docs)
 

@@ -147,6 +147,44 @@ POTHOLE = {
 }
 
 
+# a half car with components on both axles over a dip and a bump (small: the reference
+# is small-angle, as the exact linear one)
+HALF_POTHOLE = {
+    "name": "test-half-pothole",
+    "vehicle": {
+        "model": "half_car",
+        "seat_position": 0.4,
+        "front_damper": {
+            "kind": "bilinear",
+            "bump_low": 2500.0,
+            "bump_high": 900.0,
+            "rebound_low": 5000.0,
+            "rebound_high": 1500.0,
+            "knee": 0.1,
+        },
+        "rear_damper": {"kind": "table", "path": str(DATA / "damper_dyno.csv"),
+                        "motion_ratio": 0.8},
+        "front_bump_stop": {"clearance": 0.02, "stiffness": 400000.0},
+        "rear_rebound_stop": {"clearance": 0.02, "stiffness": 400000.0},
+        "rear_spring": {"kind": "progressive", "k2": 3.0e5, "k3": 0.0},
+        "front_tire": {"lift_off": True},
+        "rear_tire": {"lift_off": True},
+    },
+    "road": {
+        "kind": "event",
+        "length": 30.0,
+        "events": [
+            {"shape": "cosine_dip", "start": 6.0, "length": 0.6, "depth": 0.04},
+            {"shape": "half_sine", "start": 16.0, "length": 0.4, "height": 0.04},
+        ],
+    },
+    "speed": 12.0,
+    "simulation": {"timestep": 0.00025, "integrator": "rk4"},
+    "design": {"ks_f": [15000, 80000], "ks_r": [15000, 80000], "cs_f": 0, "cs_r": 0},
+    "objective": {"kind": "metric", "metric": "wk_rms_seat_accel"},
+}  # fmt: skip
+
+
 def pothole_mapping(**vehicle: object) -> dict:
     """A deep copy of the pothole scenario, with ``vehicle`` sections replaced (None
     removes one)."""

@@ -16,7 +16,10 @@ event's edges meet the road): the nonlinear reference integrates up to each of t
 
 from __future__ import annotations
 
+import bisect
+import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -75,6 +78,31 @@ class Event:
             slope = np.where(u < r, h / r, np.where(u > length - r, -h / r, 0.0))
         return np.where(inside, z, 0.0), np.where(inside, slope, 0.0)
 
+    def at(self, x_m: float) -> tuple[float, float]:
+        """Its elevation (m) and slope (-) at one distance: :meth:`elevation` for a
+        scalar, in plain floats (the nonlinear reference calls it per step)."""
+        s = x_m - self.start_m
+        length, h = self.length_m, self.height_m
+        if self.shape == "step":
+            return (h if s >= 0.0 else 0.0), 0.0
+        if s < 0.0 or s > length:
+            return 0.0, 0.0
+        if self.shape == "cosine_dip":
+            k = 2.0 * math.pi / length
+            return -abs(h) * (1.0 - math.cos(k * s)) / 2.0, -abs(h) * k * math.sin(k * s) / 2.0
+        if self.shape == "half_sine":
+            k = math.pi / length
+            return h * math.sin(k * s), h * k * math.cos(k * s)
+        if self.shape == "hump":
+            radius = (length**2 / 4.0 + h**2) / (2.0 * h)
+            c = s - length / 2.0
+            root = math.sqrt(radius**2 - c**2)
+            return root - (radius - h), -c / root
+        r = self.ramp_m
+        z = h * min(min(s / r, 1.0), min((length - s) / r, 1.0))
+        slope = h / r if s < r else (-h / r if s > length - r else 0.0)
+        return z, slope
+
     def kinks_m(self) -> list[float]:
         """Distances where its slope jumps."""
         if self.shape == "step":
@@ -114,6 +142,24 @@ class EventRoad:
             dz, ds = event.elevation(x)
             z, slope = z + dz, slope + ds
         return z, slope
+
+    def at(self, x_m: float) -> tuple[float, float]:
+        """Elevation (m) and slope (-) at one distance, in plain floats."""
+        z, slope = 0.0, 0.0
+        if self.background is not None:
+            d, e = self._background_lists
+            i = min(max(bisect.bisect_right(d, x_m) - 1, 0), len(d) - 2)
+            slope = (e[i + 1] - e[i]) / (d[i + 1] - d[i])
+            z = e[i] + (min(max(x_m, d[0]), d[-1]) - d[i]) * slope
+        for event in self.events:
+            dz, ds = event.at(x_m)
+            z, slope = z + dz, slope + ds
+        return z, slope
+
+    @cached_property
+    def _background_lists(self) -> tuple[list[float], list[float]]:
+        p = self.background.profile
+        return (p.distance_m - p.distance_m[0]).tolist(), p.elevation_m.tolist()
 
     def kinks_m(self) -> np.ndarray:
         """Distances where the slope jumps: the events' edges and the background's

@@ -153,12 +153,12 @@ def write_copies(
             parameter.write(model, float(value), prefix)
     if structure_changed:  # derived inertias depend on body masses and positions
         mujoco.mj_setConst(model, scratch if scratch is not None else mujoco.MjData(model))
-    for corner, chosen in kind.fitted():
-        for prefix, copy_values in values.items():
-            components.write(model, corner, chosen, copy_values, prefix)
     if kind.rest is not None:
         for prefix in values:
             kind.rest(model, prefix)
+    for corner, chosen in kind.fitted():  # after the rest: a preloaded corner's spring
+        for prefix, copy_values in values.items():
+            components.write(model, corner, chosen, copy_values, prefix)
 
 
 def read_parameters(model: mujoco.MjModel, kind: Kind, prefix: str = "") -> dict[str, float]:

@@ -32,6 +32,7 @@ from __future__ import annotations
 import json
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import asdict, dataclass, field, replace
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -129,6 +130,11 @@ class Corner:
         fields: the responses attributes holding its (suspension velocity, total tyre
             force, damper force) read from those sensors and :attr:`damper_sensor`.
         index: its place among the kind's replay springs and wheels.
+        sign: +1 when the joint's coordinate is the extension (the body nested in the
+            wheel), -1 when it is the compression (the wheel nested in the body).
+        preloaded: the kind preloads the spring so that the corner rests at joint
+            coordinate 0 (its ``rest``); the builder then sets that preload for a
+            progressive spring too.
     """
 
     prefix: str
@@ -140,6 +146,15 @@ class Corner:
     responses: Callable[[Any], tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]
     fields: tuple[str, str, str]
     index: int = 0
+    sign: float = 1.0
+    preloaded: bool = False
+
+    def joint_curve(self, curve: DamperCurve) -> DamperCurve:
+        """The damper curve in the joint's coordinate: the joint force is minus it at
+        the joint velocity (mirrored when the coordinate is the compression)."""
+        if self.sign > 0:
+            return curve
+        return DamperCurve(-curve.velocity_mps[::-1], -curve.force_n[::-1])
 
     @property
     def velocity_sensor(self) -> str:
@@ -238,6 +253,10 @@ class Fitted:
 
     def damper(self) -> DamperCurve | None:
         """The wheel-frame damper curve, or None for the linear damper."""
+        return self._curve
+
+    @cached_property
+    def _curve(self) -> DamperCurve | None:
         v = self.values
         if self.spec.damper == "bilinear":
             curve = bilinear(*(v[k] for k in BILINEAR))
@@ -337,7 +356,7 @@ def add_to_spec(spec: Any, corner: Corner, chosen: CornerSpec, values: Mapping[s
     fitted = Fitted(chosen, corner_values(corner, values))
     curve = fitted.damper()
     if curve is not None:
-        for i, (b0, b2, lo, hi) in enumerate(curve.terms()):
+        for i, (b0, b2, lo, hi) in enumerate(corner.joint_curve(curve).terms()):
             act = spec.add_actuator(
                 name=f"{names['damper']}{i}", target=corner.joint, trntype=mujoco.mjtTrn.mjTRN_JOINT
             )
@@ -352,7 +371,7 @@ def add_to_spec(spec: Any, corner: Corner, chosen: CornerSpec, values: Mapping[s
     for stop in ("bump_stop", "rebound_stop"):
         if getattr(chosen, stop):
             tendon = spec.add_tendon(name=names[stop])
-            tendon.wrap_joint(corner.joint, 1.0)
+            tendon.wrap_joint(corner.joint, corner.sign)  # its length: the extension
             tendon.springlength = [-BAND_M, BAND_M]  # placed per design (:func:`write`)
     if chosen.lift_off:
         tyre = spec.actuator(corner.tyre)
@@ -372,22 +391,27 @@ def write(
     curve = fitted.damper()
     if curve is not None:
         model.dof_damping[int(joint.dofadr[0])] = 0.0
-        for i, (b0, b2, lo, hi) in enumerate(curve.terms()):
+        for i, (b0, b2, lo, hi) in enumerate(corner.joint_curve(curve).terms()):
             a = model.actuator(f"{names['damper']}{i}").id
             model.actuator_biasprm[a, :3] = [b0, 0.0, b2]
             model.actuator_forcerange[a] = [lo, hi]
+    qadr = int(joint.qposadr[0])
     if chosen.spring == "progressive":
-        # MuJoCo: force = -(k1 x + p0 x^2 + p1 x^3), x = extension = -compression
+        # MuJoCo: force = -(k1 x + p0 x^2 + p1 x^3), x = q - ref = -sign * compression
         model.jnt_stiffnesspoly[joint.id] = [
-            -fitted.values["spring_k2"],
+            -corner.sign * fitted.values["spring_k2"],
             fitted.values["spring_k3"],
         ]
+        if corner.preloaded:  # rest at q = 0 under the static load: ref = sign * d_s
+            load = corner.static_load(values)
+            model.qpos_spring[qadr] = corner.sign * fitted.static_compression(load)
     if chosen.bump_stop or chosen.rebound_stop:
-        # the joint coordinate at ride height: minus the spring's static compression
-        # about its reference
-        ride = float(model.qpos_spring[joint.qposadr[0]]) - fitted.static_compression(
-            corner.static_load(values)
-        )
+        # the extension (the stops' tendon length) at ride height
+        if corner.preloaded:
+            ride = 0.0
+        else:
+            d_s = fitted.static_compression(corner.static_load(values))
+            ride = corner.sign * float(model.qpos_spring[qadr]) - d_s
         v = fitted.values
         if chosen.bump_stop:
             t = model.tendon(names["bump_stop"]).id
@@ -410,7 +434,7 @@ def verify(model: Any, corner: Corner, chosen: CornerSpec, values: Mapping[str, 
     curve = Fitted(chosen, corner_values(corner, values)).damper()
     if curve is None:
         return
-    for i, (b0, b2, lo, hi) in enumerate(curve.terms()):
+    for i, (b0, b2, lo, hi) in enumerate(corner.joint_curve(curve).terms()):
         name = f"{_names(corner, '')['damper']}{i}"
         a = model.actuator(name).id
         got = [*model.actuator_biasprm[a, :3], *model.actuator_forcerange[a]]

@@ -40,6 +40,7 @@ from suspga.vehicles.base import (
     second_order_state_space,
     site_pos,
 )
+from suspga.vehicles.components import Corner
 
 
 def _axle(axle: str) -> tuple[Parameter, ...]:
@@ -128,10 +129,16 @@ class HalfCarResponses(BatchRows):
         pitch_accel_radps2: pitch acceleration, rad/s^2.
         seat_accel_mps2: vertical acceleration at the seat point, m/s^2.
         front_wheel_disp_m, rear_wheel_disp_m: wheel (contact point) displacements, m.
-        front_travel_m, rear_travel_m: suspension travel (compression), m.
+        front_travel_m, rear_travel_m: suspension travel, m: the extension (the body
+            point above the axle minus the wheel), as the exact reference has it.
         front_tire_force_n, rear_tire_force_n: tyre force change from the static load, N.
         static_tire_force_n: (n, 2) static front and rear tyre loads, N.
         failure: per design, ``None`` or why its rollout is not usable.
+        front_susp_velocity_mps, rear_susp_velocity_mps: extension rates, m/s, and
+        front_tire_load_n, rear_tire_load_n: total tyre forces, N, when the model
+            records them (nonlinear components at that axle), else None;
+        front_damper_force_n, rear_damper_force_n: a nonlinear damper's force, N
+            (+ = resisting extension), else None.
     """
 
     time_s: np.ndarray
@@ -149,6 +156,12 @@ class HalfCarResponses(BatchRows):
     rear_tire_force_n: np.ndarray
     static_tire_force_n: np.ndarray
     failure: tuple[str | None, ...]
+    front_susp_velocity_mps: np.ndarray | None = None
+    rear_susp_velocity_mps: np.ndarray | None = None
+    front_tire_load_n: np.ndarray | None = None
+    rear_tire_load_n: np.ndarray | None = None
+    front_damper_force_n: np.ndarray | None = None
+    rear_damper_force_n: np.ndarray | None = None
 
 
 def extract(r: Readout) -> HalfCarResponses:
@@ -171,7 +184,62 @@ def extract(r: Readout) -> HalfCarResponses:
         rear_tire_force_n=r.value("tire_rear_force") - static[:, 1:],
         static_tire_force_n=static,
         failure=r.failure,
+        **_component_responses(r),
     )
+
+
+def _component_responses(r: Readout) -> dict[str, np.ndarray | None]:
+    """The sensors a nonlinear axle adds: the joint's coordinate is the compression,
+    so the extension rate is minus its velocity and the damper force (+ = resisting
+    extension) is the joint's actuator force itself."""
+    out = {}
+    for axle in ("front", "rear"):
+        has = {name: f"{axle}_{name}" in r.slices for name in CORNER_SENSORS}
+        out[f"{axle}_susp_velocity_mps"] = -r.value(f"{axle}_susp_vel") if has["susp_vel"] else None
+        out[f"{axle}_tire_load_n"] = r.value(f"{axle}_tire_load") if has["tire_load"] else None
+        out[f"{axle}_damper_force_n"] = (
+            r.value(f"{axle}_damper_force") if has["damper_force"] else None
+        )
+    return out
+
+
+CORNER_SENSORS = ("susp_vel", "tire_load", "damper_force")
+
+
+def _corner(axle: str, index: int) -> Corner:
+    """An axle's corner: the wheel nested in the body (joint coordinate = compression),
+    its spring preloaded to rest at 0 (:func:`level_ride_height`)."""
+    suffix = axle[0]
+
+    def static_load(p: Mapping[str, float]) -> float:
+        share = p["b"] if axle == "front" else p["a"]
+        return p["ms"] * GRAVITY_MPS2 * share / (p["a"] + p["b"])
+
+    def responses(r: HalfCarResponses) -> tuple[np.ndarray, ...]:
+        column = 0 if axle == "front" else 1
+        return (
+            getattr(r, f"{axle}_travel_m"),
+            getattr(r, f"{axle}_susp_velocity_mps"),
+            getattr(r, f"{axle}_tire_load_n"),
+            r.static_tire_force_n[:, column],
+        )
+
+    return Corner(
+        f"{axle}_",
+        f"{axle}_suspension",
+        f"tire_{axle}",
+        f"ks_{suffix}",
+        f"cs_{suffix}",
+        static_load,
+        responses,
+        (f"{axle}_susp_velocity_mps", f"{axle}_tire_load_n", f"{axle}_damper_force_n"),
+        index=index,
+        sign=-1.0,
+        preloaded=True,
+    )
+
+
+CORNERS = (_corner("front", 0), _corner("rear", 1))
 
 
 def mck(p: Mapping[str, float]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -463,4 +531,5 @@ KIND = Kind(
     plots=PLOTS,
     rig=rig,
     rest=level_ride_height,
+    corners=CORNERS,
 )

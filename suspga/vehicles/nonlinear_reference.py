@@ -21,6 +21,7 @@ velocities, the stop edges, the tyre's touchdown and lift-off, and the road's ow
 
 from __future__ import annotations
 
+import bisect
 from collections.abc import Mapping
 from typing import Any
 
@@ -33,6 +34,55 @@ from suspga.vehicles.quarter_car import QuarterCarResponses
 
 RTOL = 1e-11
 ATOL = 1e-13
+
+
+def suspension_force(spec: CornerSpec, values: Mapping[str, float]):
+    """The suspension's force on the body (N, + = up) at an extension e (m, from ride
+    height) and its rate v (m/s), written out for scalars: spring, damper, stops.
+
+    The same laws as ``components.Fitted`` (the definitions the MuJoCo build is tested
+    against), written again here in plain floats (and faster so): the spring
+    ks d + k2 d^2 + k3 d^3 at compression d = d_s - e; the damper's piecewise-linear
+    curve, continued with its end slopes (cs v when linear); a stop's rate times its
+    penetration beyond its clearance.
+    """
+    fitted = Fitted(spec, values)
+    ks = values["ks"]
+    k2 = values.get("spring_k2", 0.0) if spec.spring == "progressive" else 0.0
+    k3 = values.get("spring_k3", 0.0) if spec.spring == "progressive" else 0.0
+    curve = fitted.damper()
+    cs = values["cs"]
+    vs = [] if curve is None else [float(x) for x in curve.velocity_mps]
+    fs = [] if curve is None else [float(x) for x in curve.force_n]
+    cb = values.get("bump_stop_clearance", 0.0)
+    kb = values.get("bump_stop_stiffness", 0.0) if spec.bump_stop else 0.0
+    cr = values.get("rebound_stop_clearance", 0.0)
+    kr = values.get("rebound_stop_stiffness", 0.0) if spec.rebound_stop else 0.0
+    d_s = fitted.static_compression(values["static_load"])
+
+    def damper(v: float) -> float:
+        if not vs:
+            return cs * v
+        i = min(max(bisect.bisect_right(vs, v) - 1, 0), len(vs) - 2)
+        return fs[i] + (v - vs[i]) * (fs[i + 1] - fs[i]) / (vs[i + 1] - vs[i])
+
+    def force(e: float, v: float) -> float:
+        d = d_s - e
+        spring = ks * d + k2 * d * d + k3 * d * d * d
+        bump = kb * (-cb - e) if e < -cb else 0.0
+        rebound = kr * (e - cr) if e > cr else 0.0
+        return spring - damper(v) + bump - rebound
+
+    return force, damper
+
+
+def _elevation(road: Any, x_m: float) -> tuple[float, float]:
+    """The road at one distance: its scalar ``at`` where it has one (event roads),
+    else its ``elevation``."""
+    if hasattr(road, "at"):
+        return road.at(x_m)
+    z, slope = road.elevation(np.array([x_m]))
+    return float(z[0]), float(slope[0])
 
 
 def road_kinks_s(road: Any, speed_mps: float, end_s: float) -> np.ndarray:
@@ -76,25 +126,19 @@ def quarter_car(
     ms, mus, kt, ct = params["ms"], params["mus"], params["kt"], params["ct"]
     fitted = Fitted(spec, {**params})
     curve = fitted.damper()
+    suspension, _ = suspension_force(spec, {**params, "static_load": ms * g})
     lift = spec.lift_off if lift_off is None else lift_off
     static = (ms + mus) * g
-    d_s = fitted.static_compression(ms * g)
     z0 = road.elevation(np.zeros(1))[0][0]
 
     def road_at(t: float) -> tuple[float, float]:
-        zg, slope = road.elevation(np.array([speed_mps * t]))
-        return float(zg[0] - z0), float(slope[0] * speed_mps)
+        z, slope = _elevation(road, speed_mps * t)
+        return z - z0, slope * speed_mps
 
     def forces(t: float, y: np.ndarray) -> tuple[float, float, float]:
         xs, vs, xw, vw = y
         travel, v = xs - xw, vs - vw
-        bump, rebound = fitted.stop_force(np.array(travel))
-        f_susp = (
-            float(fitted.spring_force(np.array(d_s - travel)))
-            - float(fitted.damper_force(np.array(v)))
-            + float(bump)
-            - float(rebound)
-        )
+        f_susp = suspension(travel, v)
         zg, zgd = road_at(t)
         f_tyre = static + kt * (zg - xw) + ct * (zgd - vw)
         return f_susp, (max(f_tyre, 0.0) if lift else f_tyre), f_tyre
@@ -113,38 +157,8 @@ def quarter_car(
         events.append(lambda t, y: (y[0] - y[2]) - params["rebound_stop_clearance"])
     if lift:
         events.append(lambda t, y: forces(t, y)[2])
-    for e in events:
-        e.terminal = True
-
     end = float(time_s[-1])
-    stops = [*road_kinks_s(road, speed_mps, end), end]
-    pieces = []  # (t0, t1, dense solution)
-    t0, y0 = 0.0, np.zeros(4)
-    for stop in stops:
-        while t0 < stop:
-            sol = solve_ivp(
-                rhs,
-                (t0, stop),
-                y0,
-                method="DOP853",
-                rtol=RTOL,
-                atol=ATOL,
-                events=events or None,
-                dense_output=True,
-            )
-            if sol.status < 0:
-                raise RuntimeError(f"reference integration failed at t={t0:.6f} s: {sol.message}")
-            t1 = float(sol.t[-1])
-            pieces.append((t0, t1, sol.sol))
-            # past a kink by a hair, so that its event does not fire again at once
-            t_next = min(t1 + 1e-12 * max(1.0, t1), stop) if sol.status == 1 else t1
-            y0 = sol.sol(t_next) if sol.status == 1 else sol.y[:, -1]
-            t0 = t_next
-    starts = np.array([p[0] for p in pieces])
-    y = np.empty((len(time_s), 4))
-    for k, t in enumerate(time_s):
-        i = max(int(np.searchsorted(starts, t, side="right")) - 1, 0)
-        y[k] = pieces[i][2](min(max(t, pieces[i][0]), pieces[i][1]))
+    y = _integrate(rhs, events, list(road_kinks_s(road, speed_mps, end)), end, 4, time_s)
     acc = np.empty(len(time_s))
     tyre = np.empty(len(time_s))
     for k, t in enumerate(time_s):
@@ -200,10 +214,219 @@ def agreement(
 
 
 def scenario_metrics(scen: Any, design: Mapping[str, float]) -> dict[str, float]:
-    """The reference's metrics of one design of a one-speed quarter-car scenario
-    (``config.Scenario.at_speed``), name -> value."""
+    """The reference's metrics of one design of a one-speed quarter-car or half-car
+    scenario (``config.Scenario.at_speed``), name -> value."""
     p = scen.parameters(design)
-    spec = dict(scen.kind.components)[""]
-    responses = quarter_car(p, spec, scen.road, scen.speed_mps, scen.road_input().time_s)
+    chosen = dict(scen.kind.components)
+    t = scen.road_input().time_s
+    if scen.kind.name == "half_car":
+        responses = half_car(p, chosen, scen.road, scen.speed_mps, t)
+    else:
+        responses = quarter_car(p, chosen[""], scen.road, scen.speed_mps, t)
     metrics = scen.kind.ride_metrics(responses, [p], body_freq=scen.body_freq)
     return {k: float(v[0]) for k, v in metrics.items()}
+
+
+def _integrate(rhs, events, kinks_s: list[float], end: float, nx: int, time_s: np.ndarray):
+    """DOP853 from rest to ``end``, stopped and restarted at every event and road kink;
+    the state (nstep, nx) at ``time_s``."""
+    for e in events:
+        e.terminal = True
+    pieces = []  # (t0, t1, dense solution)
+    t0, y0 = 0.0, np.zeros(nx)
+    for stop in [*kinks_s, end]:
+        while t0 < stop:
+            sol = solve_ivp(
+                rhs,
+                (t0, stop),
+                y0,
+                method="DOP853",
+                rtol=RTOL,
+                atol=ATOL,
+                events=events or None,
+                dense_output=True,
+            )
+            if sol.status < 0:
+                raise RuntimeError(f"reference integration failed at t={t0:.6f} s: {sol.message}")
+            t1 = float(sol.t[-1])
+            pieces.append((t0, t1, sol.sol))
+            # past a kink by a hair, so that its event does not fire again at once
+            t_next = min(t1 + 1e-12 * max(1.0, t1), stop) if sol.status == 1 else t1
+            y0 = sol.sol(t_next) if sol.status == 1 else sol.y[:, -1]
+            t0 = t_next
+    starts = np.array([p[0] for p in pieces])
+    y = np.empty((len(time_s), nx))
+    for k, t in enumerate(time_s):
+        i = max(int(np.searchsorted(starts, t, side="right")) - 1, 0)
+        y[k] = pieces[i][2](min(max(t, pieces[i][0]), pieces[i][1]))
+    return y
+
+
+def half_car(
+    params: Mapping[str, float],
+    specs: Mapping[str, CornerSpec],
+    road: Any,
+    speed_mps: float,
+    time_s: np.ndarray,
+):
+    """One nonlinear half car (small-angle pitch plane, as the exact linear reference)
+    over ``road`` from static equilibrium, the rear wheel a + b behind the front.
+
+    With z, theta (nose down) the body's heave and pitch, zf, zr the wheels, the axle
+    extensions are e_f = z - a theta - zf, e_r = z + b theta - zr, and per axle
+    F = S(d_s - e) - D(e') + B(e) - R(e) pushes the body up at its axle::
+
+        ms z'' = F_f + F_r - ms g          Iy theta'' = -a F_f + b F_r
+        mus zw'' = T - F - mus g           T = W + kt (zg - zw) + ct (zg' - zw')
+
+    (T clamped at 0 for a lift-off tyre; W the axle's static tyre load).
+
+    Args:
+        params: the design's parameters (the half car's and its axles' components,
+            prefixed ``front_``/``rear_``).
+        specs: ``front_``/``rear_`` -> that axle's components (absent: linear).
+        road, speed_mps, time_s: as :func:`quarter_car`.
+
+    Returns:
+        ``HalfCarResponses`` at ``time_s``, with every axle's velocity, tyre load and
+        damper force.
+    """
+    from suspga.vehicles.half_car import HalfCarResponses  # the kind's own record
+
+    g = GRAVITY_MPS2
+    ms, iy, a, b = params["ms"], params["iy"], params["a"], params["b"]
+    z0 = road.elevation(np.zeros(1))[0][0]
+    axles = []
+    for axle, arm, share, suffix, delay in (
+        ("front", -a, b, "f", 0.0),
+        ("rear", b, a, "r", a + b),
+    ):
+        prefix = f"{axle}_"
+        spec = specs.get(prefix, CornerSpec())
+        values = {k[len(prefix) :]: v for k, v in params.items() if k.startswith(prefix)}
+        values |= {"ks": params[f"ks_{suffix}"], "cs": params[f"cs_{suffix}"]}
+        fitted = Fitted(spec, values)
+        spring_load = ms * g * share / (a + b)
+        suspension, damper = suspension_force(spec, {**values, "static_load": spring_load})
+        axles.append(
+            {
+                "arm": arm,  # the body point's height change per pitch: z + arm theta
+                "fitted": fitted,
+                "suspension": suspension,
+                "damper": damper,
+                "spec": spec,
+                "d_s": fitted.static_compression(spring_load),
+                "mus": params[f"mus_{suffix}"],
+                "kt": params[f"kt_{suffix}"],
+                "ct": params[f"ct_{suffix}"],
+                "W": spring_load + params[f"mus_{suffix}"] * g,
+                "delay": delay,
+            }
+        )
+
+    delays = [ax["delay"] for ax in axles]
+
+    def roads_at(t: float) -> tuple[list[float], list[float]]:
+        """Both wheels' road elevation and its rate at t (0 on the flat approach)."""
+        zg, zgd = [0.0, 0.0], [0.0, 0.0]
+        for i, delay in enumerate(delays):
+            x = speed_mps * t - delay
+            if x >= 0.0:
+                z, slope = _elevation(road, x)
+                zg[i], zgd[i] = z - z0, slope * speed_mps
+        return zg, zgd
+
+    def forces(t: float, y: np.ndarray) -> list[tuple[float, float, float]]:
+        z, th, zf, zr, vz, vth, vf, vr = y
+        zg, zgd = roads_at(t)
+        out = []
+        for i, (ax, zw, vw) in enumerate(((axles[0], zf, vf), (axles[1], zr, vr))):
+            e = z + ax["arm"] * th - zw
+            ev = vz + ax["arm"] * vth - vw
+            f = ax["suspension"](e, ev)
+            raw = ax["W"] + ax["kt"] * (zg[i] - zw) + ax["ct"] * (zgd[i] - vw)
+            tyre = max(raw, 0.0) if ax["spec"].lift_off else raw
+            out.append((f, tyre, raw))
+        return out
+
+    def rhs(t: float, y: np.ndarray) -> list[float]:
+        (ff, tf, _), (fr, tr, _) = forces(t, y)
+        return [
+            *y[4:],
+            (ff + fr) / ms - g,
+            (axles[0]["arm"] * ff + axles[1]["arm"] * fr) / iy,
+            (tf - ff) / axles[0]["mus"] - g,
+            (tr - fr) / axles[1]["mus"] - g,
+        ]
+
+    events = []
+    for i, (ax, wheel) in enumerate(zip(axles, (2, 3), strict=True)):
+        arm = ax["arm"]
+
+        def extension_rate(t, y, arm=arm, wheel=wheel):
+            return y[4] + arm * y[5] - y[4 + wheel]
+
+        def extension(t, y, arm=arm, wheel=wheel):
+            return y[0] + arm * y[1] - y[wheel]
+
+        curve = ax["fitted"].damper()
+        for knee in () if curve is None else curve.velocity_mps[1:-1]:
+            events.append(lambda t, y, k=knee, f=extension_rate: f(t, y) - k)
+        v = ax["fitted"].values
+        if ax["spec"].bump_stop:
+            events.append(lambda t, y, c=v["bump_stop_clearance"], f=extension: f(t, y) + c)
+        if ax["spec"].rebound_stop:
+            events.append(lambda t, y, c=v["rebound_stop_clearance"], f=extension: f(t, y) - c)
+        if ax["spec"].lift_off:
+            events.append(lambda t, y, i=i: forces(t, y)[i][2])
+    end = float(time_s[-1])
+    kinks = sorted(
+        {
+            *road_kinks_s(road, speed_mps, end),
+            *(k + (a + b) / speed_mps for k in road_kinks_s(road, speed_mps, end)),
+            (a + b) / speed_mps,
+        }
+        - {0.0}
+    )
+    kinks = [k for k in kinks if k < end]
+    y = _integrate(rhs, events, kinks, end, 8, time_s)
+    n = len(time_s)
+    acc = np.empty((n, 2))
+    load = np.empty((n, 2))
+    for k, t in enumerate(time_s):
+        (ff, tf, _), (fr, tr, _) = forces(float(t), y[k])
+        acc[k] = ((ff + fr) / ms - g, (axles[0]["arm"] * ff + axles[1]["arm"] * fr) / iy)
+        load[k] = (tf, tr)
+    z, th, zf, zr = y[:, 0], y[:, 1], y[:, 2], y[:, 3]
+    ef = z - a * th - zf
+    er = z + b * th - zr
+    evf = y[:, 4] - a * y[:, 5] - y[:, 6]
+    evr = y[:, 4] + b * y[:, 5] - y[:, 7]
+    static = np.array([[axles[0]["W"], axles[1]["W"]]])
+    row = {
+        "front": (evf, load[:, 0], axles[0]),
+        "rear": (evr, load[:, 1], axles[1]),
+    }
+    extra = {}
+    for axle, (ev, tl, ax) in row.items():
+        extra[f"{axle}_susp_velocity_mps"] = ev[None]
+        extra[f"{axle}_tire_load_n"] = tl[None]
+        extra[f"{axle}_damper_force_n"] = np.array([ax["damper"](float(x)) for x in ev])[None]
+    return HalfCarResponses(
+        time_s=np.asarray(time_s),
+        timestep_s=float(time_s[1] - time_s[0]),
+        heave_m=z[None],
+        pitch_rad=th[None],
+        heave_accel_mps2=acc[None, :, 0],
+        pitch_accel_radps2=acc[None, :, 1],
+        seat_accel_mps2=(acc[:, 0] - params["xs"] * acc[:, 1])[None],
+        front_wheel_disp_m=zf[None],
+        rear_wheel_disp_m=zr[None],
+        front_travel_m=ef[None],
+        rear_travel_m=er[None],
+        front_tire_force_n=(load[:, 0] - static[0, 0])[None],
+        rear_tire_force_n=(load[:, 1] - static[0, 1])[None],
+        static_tire_force_n=static,
+        failure=(None,),
+        **extra,
+    )

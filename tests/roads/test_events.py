@@ -71,3 +71,29 @@ def test_loaded_events_and_sampling():
     profile = as_profile(scen.road)
     assert profile.spacing_m <= 0.005 + 1e-12  # 1/100 of the shortest event
     assert np.min(profile.elevation_m) == pytest.approx(-0.06, abs=1e-5)
+
+
+@pytest.mark.parametrize("event", [*EVENTS, Event("step", 3.0, 0.0, 0.1)], ids=lambda e: e.shape)
+def test_scalar_path_is_the_vectorised_definition(event):
+    x = np.linspace(0.0, 10.0, 2001)
+    z, slope = event.elevation(x)
+    at = np.array([event.at(float(v)) for v in x])
+    np.testing.assert_allclose(at[:, 0], z, rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(at[:, 1], slope, rtol=1e-12, atol=1e-12)
+
+
+def test_road_scalar_path_with_a_background():
+    base = config.from_mapping(
+        {
+            **pothole_mapping(),
+            "road": {"kind": "iso8608", "class": "C", "length": 18.0, "spacing": 0.25, "seed": 5},
+        }
+    )
+    road = EventRoad(18.0, config.from_mapping(pothole_mapping()).road.events, base.road)
+    x = np.linspace(0.0, 18.0, 1801)
+    z, slope = road.elevation(x)
+    at = np.array([road.at(float(v)) for v in x])
+    np.testing.assert_allclose(at[:, 0], z, rtol=1e-12, atol=1e-15)
+    # at a sample the two may take either side's slope; away from them they agree
+    away = np.abs((x / 0.25) - np.round(x / 0.25)) > 1e-6
+    np.testing.assert_allclose(at[away, 1], slope[away], rtol=1e-12, atol=1e-12)

@@ -4,6 +4,7 @@ scipy reference (``vehicles.nonlinear_reference``)."""
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 
 import mujoco
@@ -18,9 +19,23 @@ from suspga.sim.evaluation import Evaluator
 from suspga.sim.model import build_model, model_xml
 from suspga.sim.rollout import BatchSimulator
 from suspga.vehicles import KINDS, nonlinear_reference
-from suspga.vehicles.components import CornerSpec, DamperCurve, Fitted, bilinear, compose
+from suspga.vehicles.components import (
+    CornerSpec,
+    DamperCurve,
+    Fitted,
+    bilinear,
+    compose,
+    corner_values,
+)
 from suspga.vehicles.nonlinear_reference import TOLERANCE
-from tests.conftest import DATA, ROOT, pothole_mapping, sine_mapping, worst_against_reference
+from tests.conftest import (
+    DATA,
+    HALF_POTHOLE,
+    ROOT,
+    pothole_mapping,
+    sine_mapping,
+    worst_against_reference,
+)
 
 BILINEAR = {"bump_low": 2500.0, "bump_high": 900.0, "rebound_low": 6000.0, "rebound_high": 2000.0}
 
@@ -389,3 +404,64 @@ def test_several_speeds_combine_by_definition(combine):
         np.testing.assert_allclose(values, expected, rtol=1e-12, err_msg=name)
     # the speeds differ: the combination is no copy of one of them
     assert not np.array_equal(apart[0]["airborne_time_s"], apart[2]["airborne_time_s"])
+
+
+def half_pothole(**design):
+    data = copy.deepcopy(HALF_POTHOLE)
+    data["design"] = design or {"ks_f": [15000, 80000], "ks_r": [15000, 80000]}
+    return config.from_mapping(data)
+
+
+def test_half_car_axles_match_the_reference():
+    scen = half_pothole(
+        ks_f=[15000, 80000],
+        ks_r=[15000, 80000],
+        front_rebound_low=[2000, 9000],
+        rear_motion_ratio=[0.6, 1.2],
+        front_bump_stop_clearance=[0.0, 0.04],
+    )
+    designs = [
+        {"ks_f": 15000.0, "ks_r": 80000.0, "front_rebound_low": 2000.0,
+         "rear_motion_ratio": 0.6, "front_bump_stop_clearance": 0.01},
+        {"ks_f": 80000.0, "ks_r": 15000.0, "front_rebound_low": 9000.0,
+         "rear_motion_ratio": 1.2, "front_bump_stop_clearance": 0.04},
+        {"ks_f": 40000.0, "ks_r": 40000.0, "front_rebound_low": 5000.0,
+         "rear_motion_ratio": 0.8, "front_bump_stop_clearance": 0.02},
+        {"ks_f": 25000.0, "ks_r": 60000.0, "front_rebound_low": 3000.0,
+         "rear_motion_ratio": 1.0, "front_bump_stop_clearance": 0.005},
+        {"ks_f": 60000.0, "ks_r": 25000.0, "front_rebound_low": 7000.0,
+         "rear_motion_ratio": 0.7, "front_bump_stop_clearance": 0.03},
+    ]  # fmt: skip
+    assert_matches_reference(scen, designs)
+
+
+def test_half_car_axle_forces_are_the_component_laws():
+    scen = half_pothole()
+    model = build_model(scen)
+    data = mujoco.MjData(model)
+    eq = static_equilibrium(model, data)
+    p = scen.parameters()
+    front = model.joint("front_suspension")
+    rear = model.joint("rear_suspension")
+    # the preloaded springs, progressive at the rear, rest at joint coordinate 0 (to a
+    # micrometre: the body's static pitch tilts the axes; a linear preload on the
+    # progressive spring would leave it millimetres off)
+    assert abs(eq.qpos[rear.qposadr[0]]) < 1e-6 and abs(eq.qpos[front.qposadr[0]]) < 1e-6
+    chosen = dict(scen.kind.components)
+    corner = scen.kind.corners[0]
+    fitted = Fitted(chosen["front_"], corner_values(corner, p))
+    dampers = [a for a in range(model.nu) if model.actuator(a).name.startswith("front_damper_")]
+    for w in (-0.8, -0.05, 0.03, 0.3):  # the joint velocity: a compression rate
+        data.qpos[:] = eq.qpos
+        data.qvel[:] = 0.0
+        data.qvel[front.dofadr[0]] = w
+        mujoco.mj_forward(model, data)
+        # the damper resists the extension rate -w: a joint force F(-w)
+        expected = float(fitted.damper_force(np.array(-w)))
+        assert data.actuator_force[dampers].sum() == pytest.approx(expected, rel=1e-12)
+    # the rear spring's force at compression d from its unloaded length
+    k2 = 3.0e5
+    load = p["ms"] * 9.81 * p["a"] / (p["a"] + p["b"])
+    rear_fit = Fitted(chosen["rear_"], corner_values(scen.kind.corners[1], p))
+    d_s = rear_fit.static_compression(load)
+    assert p["ks_r"] * d_s + k2 * d_s**2 == pytest.approx(load, rel=1e-12)
