@@ -95,10 +95,11 @@ def _corner(veh: Reader, prefix: str, base_dir: Path) -> tuple[CornerSpec, dict[
                 if spring != "progressive":
                     raise r.error(key, "only for kind: progressive")
                 values["spring_" + key] = r.number(key, minimum=0.0)
-    stops = {}
+    stops, tables = {}, {}
     for stop in ("bump_stop", "rebound_stop"):
-        r = _section(veh, prefix + stop, {"clearance", "stiffness"})
+        r = _section(veh, prefix + stop, {"clearance", "stiffness", "table"})
         stops[stop] = r is not None
+        tables[stop] = None
         if r is not None:
             if r.has("clearance"):
                 clearance = r.number("clearance")
@@ -107,7 +108,13 @@ def _corner(veh: Reader, prefix: str, base_dir: Path) -> tuple[CornerSpec, dict[
                         "clearance", f"must be at least 0 m from ride height, got {clearance:g}"
                     )
                 values[stop + "_clearance"] = clearance
-            if r.has("stiffness"):
+            if r.has("table"):
+                if r.has("stiffness"):
+                    raise r.error("table", "give a stiffness or a table, not both")
+                path = (base_dir / r.string("table")).resolve()
+                x, f = read_stop_table(path, file=r.file, key=r.sub("table"))
+                tables[stop] = (tuple(x.tolist()), tuple(f.tolist()))
+            elif r.has("stiffness"):
                 values[stop + "_stiffness"] = r.number("stiffness", positive=True)
     r = _section(veh, prefix + "tire", {"lift_off"})
     lift_off = r.flag("lift_off", False) if r is not None else False
@@ -118,26 +125,16 @@ def _corner(veh: Reader, prefix: str, base_dir: Path) -> tuple[CornerSpec, dict[
         spring=spring,
         bump_stop=stops["bump_stop"],
         rebound_stop=stops["rebound_stop"],
+        bump_table=tables["bump_stop"],
+        rebound_table=tables["rebound_stop"],
         lift_off=lift_off,
     )
     return spec, values
 
 
-def read_damper_table(path: Path, *, file: str, key: str) -> DamperCurve:
-    """A damper-dyno export: two columns, velocity (m/s) and force (N), both positive in
-    extension; ``#`` comments and one header line allowed, commas or whitespace.
-
-    The curve must pass through 0 (inserted by interpolation if no row has v = 0),
-    span both compression and extension, and resist its motion everywhere with a
-    force that never falls as the velocity rises.
-
-    Raises:
-        InputError: naming the scenario ``file``, ``key`` and the table's problem.
-    """
-
-    def fail(problem: str) -> InputError:
-        return InputError(f"damper table {path.name}: {problem}", file=file, key=key)
-
+def _read_rows(path: Path, fail) -> tuple[np.ndarray, np.ndarray]:
+    """Two columns of numbers: ``#`` comments and one header line allowed, commas or
+    whitespace; at least two rows, finite, the first column strictly rising."""
     if not path.is_file():
         raise fail("no such file")
     if path.stat().st_size > MAX_TABLE_BYTES:
@@ -158,7 +155,7 @@ def read_damper_table(path: Path, *, file: str, key: str) -> DamperCurve:
                 raise fail(f"line {number} is not two numbers: {line.strip()[:60]!r}") from None
             continue  # a header
         if len(values) != 2:
-            raise fail(f"line {number} has {len(values)} columns, not 2 (velocity, force)")
+            raise fail(f"line {number} has {len(values)} columns, not 2")
         if not all(math.isfinite(v) for v in values):
             raise fail(f"line {number} has a non-finite value")
         rows.append((values[0], values[1]))
@@ -166,13 +163,51 @@ def read_damper_table(path: Path, *, file: str, key: str) -> DamperCurve:
         raise fail(f"{len(rows)} point(s): a curve needs at least 2")
     if len(rows) > MAX_TABLE_POINTS:
         raise fail(f"{len(rows)} points exceed the limit {MAX_TABLE_POINTS}")
-    v = np.array([r[0] for r in rows])
-    f = np.array([r[1] for r in rows])
-    steps = np.diff(v)
+    x = np.array([r[0] for r in rows])
+    y = np.array([r[1] for r in rows])
+    steps = np.diff(x)
     if np.any(steps == 0):
-        raise fail(f"velocity {v[1:][steps == 0][0]:g} m/s is repeated")
+        raise fail(f"{x[1:][steps == 0][0]:g} is repeated in the first column")
     if np.any(steps < 0):
-        raise fail("velocities are not sorted (they must rise row by row)")
+        raise fail("the first column is not sorted (it must rise row by row)")
+    return x, y
+
+
+def read_stop_table(path: Path, *, file: str, key: str) -> tuple[np.ndarray, np.ndarray]:
+    """An elastomer stop's curve: deflection beyond contact (m) and force (N), from
+    (0, 0), the force never falling.
+
+    Raises:
+        InputError: naming the scenario ``file``, ``key`` and the table's problem.
+    """
+
+    def fail(problem: str) -> InputError:
+        return InputError(f"stop table {path.name}: {problem}", file=file, key=key)
+
+    x, f = _read_rows(path, fail)
+    if x[0] != 0.0 or f[0] != 0.0:
+        raise fail(f"must start at (0 m, 0 N), the first contact; starts at ({x[0]:g}, {f[0]:g})")
+    if np.any(np.diff(f) < 0):
+        raise fail("force falls as the deflection grows")
+    return x, f
+
+
+def read_damper_table(path: Path, *, file: str, key: str) -> DamperCurve:
+    """A damper-dyno export: two columns, velocity (m/s) and force (N), both positive in
+    extension; ``#`` comments and one header line allowed, commas or whitespace.
+
+    The curve must pass through 0 (inserted by interpolation if no row has v = 0),
+    span both compression and extension, and resist its motion everywhere with a
+    force that never falls as the velocity rises.
+
+    Raises:
+        InputError: naming the scenario ``file``, ``key`` and the table's problem.
+    """
+
+    def fail(problem: str) -> InputError:
+        return InputError(f"damper table {path.name}: {problem}", file=file, key=key)
+
+    v, f = _read_rows(path, fail)
     if not (v[0] < 0 < v[-1]):
         raise fail("must span compression (v < 0) and extension (v > 0)")
     wrong = f * v < 0

@@ -188,6 +188,9 @@ class CornerSpec:
         spring: ``linear`` or ``progressive`` (``spring_k2``, ``spring_k3``).
         bump_stop, rebound_stop: whether each stop is fitted (its clearance and
             stiffness are design values).
+        bump_table, rebound_table: a stop's force against its deflection beyond
+            contact ((m, ...), (N, ...), from (0, 0)), an elastomer's curve, instead of
+            a stiffness; None: a linear stop.
         lift_off: the tyre cannot pull.
     """
 
@@ -198,6 +201,10 @@ class CornerSpec:
     bump_stop: bool = False
     rebound_stop: bool = False
     lift_off: bool = False
+    bump_table: tuple[tuple[float, ...], tuple[float, ...]] | None = field(default=None, repr=False)
+    rebound_table: tuple[tuple[float, ...], tuple[float, ...]] | None = field(
+        default=None, repr=False
+    )
 
     @property
     def nonlinear(self) -> bool:
@@ -231,11 +238,20 @@ def parameter_names(spec: CornerSpec) -> tuple[str, ...]:
         names.append("motion_ratio")
     if spec.spring == "progressive":
         names += ["spring_k2", "spring_k3"]
-    if spec.bump_stop:
-        names += ["bump_stop_clearance", "bump_stop_stiffness"]
-    if spec.rebound_stop:
-        names += ["rebound_stop_clearance", "rebound_stop_stiffness"]
+    for stop in ("bump", "rebound"):
+        if getattr(spec, f"{stop}_stop"):
+            names.append(f"{stop}_stop_clearance")
+            if getattr(spec, f"{stop}_table") is None:
+                names.append(f"{stop}_stop_stiffness")
     return tuple(names)
+
+
+def stop_curve(table: tuple[tuple[float, ...], tuple[float, ...]]) -> DamperCurve:
+    """An elastomer stop's table as a curve of its deflection beyond contact (m ->
+    N), zero before contact (its first point is (0, 0)), continued with its last
+    slope."""
+    x, f = (np.array(a, dtype=float) for a in table)
+    return DamperCurve(np.concatenate([[-1.0], x]), np.concatenate([[0.0], f]))
 
 
 @dataclass(frozen=True)
@@ -302,12 +318,27 @@ class Fitted:
         return float(np.max(np.diff(curve.force_n) / np.diff(curve.velocity_mps)))
 
     def stop_rate(self) -> float:
-        """The stiffer engaged stop's rate, N/m (0 without stops): what a stop adds to
-        the spring once it touches."""
-        v = self.values
-        rates = [v["bump_stop_stiffness"]] if self.spec.bump_stop else []
-        rates += [v["rebound_stop_stiffness"]] if self.spec.rebound_stop else []
+        """The stiffer engaged stop's rate, N/m (0 without stops; a table's steepest
+        slope): what a stop adds to the spring once it touches."""
+        rates = []
+        for stop in ("bump", "rebound"):
+            if not getattr(self.spec, f"{stop}_stop"):
+                continue
+            table = getattr(self.spec, f"{stop}_table")
+            if table is None:
+                rates.append(self.values[f"{stop}_stop_stiffness"])
+            else:
+                c = stop_curve(table)
+                rates.append(float(np.max(np.diff(c.force_n) / np.diff(c.velocity_mps))))
         return max(rates, default=0.0)
+
+    def stop_law(self, stop: str, deflection_m: np.ndarray) -> np.ndarray:
+        """A fitted stop's force (N, >= 0) at deflections beyond contact (m, >= 0)."""
+        table = getattr(self.spec, f"{stop}_table")
+        d = np.asarray(deflection_m, dtype=float)
+        if table is None:
+            return self.values[f"{stop}_stop_stiffness"] * d
+        return np.where(d > 0.0, stop_curve(table).force(d), 0.0)
 
     def stop_force(self, travel_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(bump, rebound) stop forces (N, >= 0, magnitudes) at travels from ride
@@ -317,10 +348,29 @@ class Fitted:
         bump = np.zeros_like(t, dtype=float)
         rebound = np.zeros_like(t, dtype=float)
         if self.spec.bump_stop:
-            bump = v["bump_stop_stiffness"] * np.maximum(-v["bump_stop_clearance"] - t, 0.0)
+            bump = self.stop_law("bump", np.maximum(-v["bump_stop_clearance"] - t, 0.0))
         if self.spec.rebound_stop:
-            rebound = v["rebound_stop_stiffness"] * np.maximum(t - v["rebound_stop_clearance"], 0.0)
+            rebound = self.stop_law("rebound", np.maximum(t - v["rebound_stop_clearance"], 0.0))
         return bump, rebound
+
+    def stop_terms(self, stop: str, ride: float, sign: float) -> list[tuple[float, ...]]:
+        """A tabulated stop as clamped affine actuators on its joint: per segment
+        (b0, b1, lo, hi), force ``clip(b0 + b1 q, lo, hi)`` at joint coordinate q,
+        for a corner whose extension is ``sign`` q and is ``ride`` at ride height."""
+        c = self.values[f"{stop}_stop_clearance"]
+        curve = stop_curve(getattr(self.spec, f"{stop}_table"))
+        if stop == "bump":  # engaged below x = 0, x = e - ride + c; pushes +e
+            x, h = -curve.velocity_mps[::-1], -curve.force_n[::-1]
+            offset = c - ride
+        else:  # engaged above x = 0, x = e - ride - c; pushes -e
+            x, h = curve.velocity_mps, curve.force_n
+            offset = -c - ride
+        out = []
+        for b0, b2, lo, hi in DamperCurve(x, h).terms():
+            # the force along e is clip(b0 + b2 x); along q it is sign times that
+            low, high = sorted((sign * lo, sign * hi))
+            out.append((sign * (b0 + b2 * offset), b2, low, high))
+        return out
 
 
 def corner_values(corner: Corner, values: Mapping[str, float]) -> dict[str, float]:
@@ -344,6 +394,8 @@ def _names(corner: Corner, prefix: str) -> dict[str, str]:
         "damper": base + "damper_",
         "bump_stop": base + "bump_stop",
         "rebound_stop": base + "rebound_stop",
+        "bump_table": base + "bump_stop_",
+        "rebound_table": base + "rebound_stop_",
     }
 
 
@@ -368,11 +420,28 @@ def add_to_spec(spec: Any, corner: Corner, chosen: CornerSpec, values: Mapping[s
             act.forcerange = [lo, hi]
             act.ctrllimited = mujoco.mjtLimited.mjLIMITED_FALSE
         spec.joint(corner.joint).damping[0] = 0.0
-    for stop in ("bump_stop", "rebound_stop"):
-        if getattr(chosen, stop):
-            tendon = spec.add_tendon(name=names[stop])
+    for stop in ("bump", "rebound"):
+        if not getattr(chosen, f"{stop}_stop"):
+            continue
+        if getattr(chosen, f"{stop}_table") is None:
+            tendon = spec.add_tendon(name=names[f"{stop}_stop"])
             tendon.wrap_joint(corner.joint, corner.sign)  # its length: the extension
             tendon.springlength = [-BAND_M, BAND_M]  # placed per design (:func:`write`)
+            continue
+        ride = _ride(corner, fitted, values, None)
+        for i, (b0, b1, lo, hi) in enumerate(fitted.stop_terms(stop, ride, corner.sign)):
+            act = spec.add_actuator(
+                name=f"{names[f'{stop}_table']}{i}",
+                target=corner.joint,
+                trntype=mujoco.mjtTrn.mjTRN_JOINT,
+            )
+            act.gaintype = mujoco.mjtGain.mjGAIN_FIXED
+            act.gainprm[0] = 0.0
+            act.biastype = mujoco.mjtBias.mjBIAS_AFFINE
+            act.biasprm[:3] = [b0, b1, 0.0]
+            act.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
+            act.forcerange = [lo, hi]
+            act.ctrllimited = mujoco.mjtLimited.mjLIMITED_FALSE
     if chosen.lift_off:
         tyre = spec.actuator(corner.tyre)
         tyre.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
@@ -406,21 +475,31 @@ def write(
             load = corner.static_load(values)
             model.qpos_spring[qadr] = corner.sign * fitted.static_compression(load)
     if chosen.bump_stop or chosen.rebound_stop:
-        # the extension (the stops' tendon length) at ride height
-        if corner.preloaded:
-            ride = 0.0
-        else:
-            d_s = fitted.static_compression(corner.static_load(values))
-            ride = corner.sign * float(model.qpos_spring[qadr]) - d_s
+        ride = _ride(corner, fitted, values, float(model.qpos_spring[qadr]))
         v = fitted.values
-        if chosen.bump_stop:
+        for stop in ("bump", "rebound"):
+            if getattr(chosen, f"{stop}_stop") and getattr(chosen, f"{stop}_table") is not None:
+                for i, (b0, b1, lo, hi) in enumerate(fitted.stop_terms(stop, ride, corner.sign)):
+                    a = model.actuator(f"{names[f'{stop}_table']}{i}").id
+                    model.actuator_biasprm[a, :3] = [b0, b1, 0.0]
+                    model.actuator_forcerange[a] = [lo, hi]
+        if chosen.bump_stop and chosen.bump_table is None:
             t = model.tendon(names["bump_stop"]).id
             model.tendon_lengthspring[t] = [ride - v["bump_stop_clearance"], BAND_M]
             model.tendon_stiffness[t] = v["bump_stop_stiffness"]
-        if chosen.rebound_stop:
+        if chosen.rebound_stop and chosen.rebound_table is None:
             t = model.tendon(names["rebound_stop"]).id
             model.tendon_lengthspring[t] = [-BAND_M, ride + v["rebound_stop_clearance"]]
             model.tendon_stiffness[t] = v["rebound_stop_stiffness"]
+
+
+def _ride(corner: Corner, fitted: Fitted, values: Mapping[str, float], ref: float | None) -> float:
+    """The extension coordinate (sign times the joint's) at ride height, for a spring
+    reference ``ref`` (None: the model's default, 0)."""
+    if corner.preloaded:
+        return 0.0
+    d_s = fitted.static_compression(corner.static_load(values))
+    return corner.sign * (ref or 0.0) - d_s
 
 
 def verify(model: Any, corner: Corner, chosen: CornerSpec, values: Mapping[str, float]) -> None:

@@ -55,9 +55,11 @@ def suspension_force(spec: CornerSpec, values: Mapping[str, float]):
     vs = [] if curve is None else [float(x) for x in curve.velocity_mps]
     fs = [] if curve is None else [float(x) for x in curve.force_n]
     cb = values.get("bump_stop_clearance", 0.0)
-    kb = values.get("bump_stop_stiffness", 0.0) if spec.bump_stop else 0.0
     cr = values.get("rebound_stop_clearance", 0.0)
-    kr = values.get("rebound_stop_stiffness", 0.0) if spec.rebound_stop else 0.0
+    bump_law = _stop_law(spec.bump_stop, spec.bump_table, values.get("bump_stop_stiffness"))
+    rebound_law = _stop_law(
+        spec.rebound_stop, spec.rebound_table, values.get("rebound_stop_stiffness")
+    )
     d_s = fitted.static_compression(values["static_load"])
 
     def damper(v: float) -> float:
@@ -69,11 +71,27 @@ def suspension_force(spec: CornerSpec, values: Mapping[str, float]):
     def force(e: float, v: float) -> float:
         d = d_s - e
         spring = ks * d + k2 * d * d + k3 * d * d * d
-        bump = kb * (-cb - e) if e < -cb else 0.0
-        rebound = kr * (e - cr) if e > cr else 0.0
+        bump = bump_law(-cb - e) if e < -cb else 0.0
+        rebound = rebound_law(e - cr) if e > cr else 0.0
         return spring - damper(v) + bump - rebound
 
     return force, damper
+
+
+def _stop_law(fitted: bool, table: Any, stiffness: float | None):
+    """A stop's force (N) at a deflection beyond contact (m, > 0): its rate times it,
+    or its table interpolated (continued with the last slope)."""
+    if not fitted:
+        return lambda d: 0.0
+    if table is None:
+        return lambda d: stiffness * d
+    xs, fs = [float(x) for x in table[0]], [float(f) for f in table[1]]
+
+    def law(d: float) -> float:
+        i = min(bisect.bisect_right(xs, d) - 1, len(xs) - 2)
+        return fs[i] + (d - xs[i]) * (fs[i + 1] - fs[i]) / (xs[i + 1] - xs[i])
+
+    return law
 
 
 def _elevation(road: Any, x_m: float) -> tuple[float, float]:

@@ -43,7 +43,7 @@ SCENARIO_CASES = {
     ),
     "damper table repeated velocity": (
         lambda p: damper_table(p, "-1,-900\n0,0\n0.5,500\n0.5,600\n"),
-        ["vehicle.damper.path", "0.5 m/s is repeated"],
+        ["vehicle.damper.path", "0.5 is repeated"],
     ),
     "damper table non-finite": (
         lambda p: damper_table(p, "-1,-900\n0,0\n1,nan\n"),
@@ -68,6 +68,27 @@ SCENARIO_CASES = {
     "damper table missing file": (
         lambda p: pothole_mapping(damper={"kind": "table", "path": "none.csv"}),
         ["vehicle.damper.path", "no such file"],
+    ),
+    "stop table not from contact": (
+        lambda p: (
+            p.joinpath("rubber.csv").write_text("0.01,100\n0.02,900\n"),
+            pothole_mapping(bump_stop={"clearance": 0.04, "table": "rubber.csv"}),
+        )[1],
+        ["vehicle.bump_stop.table", "rubber.csv", "must start at (0 m, 0 N)"],
+    ),
+    "stop table falling": (
+        lambda p: (
+            p.joinpath("rubber.csv").write_text("0,0\n0.01,900\n0.02,800\n"),
+            pothole_mapping(bump_stop={"clearance": 0.04, "table": "rubber.csv"}),
+        )[1],
+        ["vehicle.bump_stop.table", "force falls"],
+    ),
+    "stop with table and stiffness": (
+        lambda p: (
+            p.joinpath("rubber.csv").write_text("0,0\n0.01,900\n"),
+            pothole_mapping(bump_stop={"clearance": 0.04, "table": "rubber.csv", "stiffness": 1e5}),
+        )[1],
+        ["vehicle.bump_stop.table", "not both"],
     ),
     "negative stop clearance": (
         lambda p: pothole_mapping(bump_stop={"clearance": -0.01, "stiffness": 1e5}),

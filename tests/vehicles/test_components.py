@@ -465,3 +465,63 @@ def test_half_car_axle_forces_are_the_component_laws():
     rear_fit = Fitted(chosen["rear_"], corner_values(scen.kind.corners[1], p))
     d_s = rear_fit.static_compression(load)
     assert p["ks_r"] * d_s + k2 * d_s**2 == pytest.approx(load, rel=1e-12)
+
+
+def test_tabulated_stops_match_the_reference():
+    table = str(DATA / "elastomer_stop.csv")
+    data = pothole_mapping(
+        damper=None,
+        tire=None,
+        bump_stop={"clearance": 0.02, "table": table},
+        rebound_stop={"clearance": 0.03, "table": table},
+    )
+    data["vehicle"]["suspension_damping"] = 2000.0
+    data["simulation"]["timestep"] = 0.0000625  # as for the linear stops
+    data["design"] = {
+        "ks": [15000, 60000],
+        "bump_stop_clearance": [0.0, 0.06],
+        "rebound_stop_clearance": [0.0, 0.06],
+    }
+    designs = [
+        {"ks": 15000.0, "bump_stop_clearance": 0.01, "rebound_stop_clearance": 0.02},
+        {"ks": 60000.0, "bump_stop_clearance": 0.005, "rebound_stop_clearance": 0.005},
+        {"ks": 30000.0, "bump_stop_clearance": 0.04, "rebound_stop_clearance": 0.06},
+        {"ks": 20000.0, "bump_stop_clearance": 0.02, "rebound_stop_clearance": 0.01},
+        {"ks": 45000.0, "bump_stop_clearance": 0.03, "rebound_stop_clearance": 0.03},
+    ]
+    scen = config.from_mapping(data)
+    assert "bump_stop_stiffness" not in scen.kind.parameters
+    assert_matches_reference(scen, designs)
+
+
+@pytest.mark.parametrize("axle", ["", "front_"])
+def test_tabulated_stop_force_is_its_table(axle):
+    table = str(DATA / "elastomer_stop.csv")
+    if axle:
+        data = copy.deepcopy(HALF_POTHOLE)
+        data["vehicle"]["front_bump_stop"] = {"clearance": 0.02, "table": table}
+        data["design"] = {"ks_f": [15000, 80000], "ks_r": [15000, 80000]}
+    else:
+        data = pothole_mapping(bump_stop={"clearance": 0.02, "table": table})
+    scen = config.from_mapping(data)
+    model = build_model(scen)
+    d = mujoco.MjData(model)
+    eq = static_equilibrium(model, d)
+    corner = next(c for c in scen.kind.corners if c.prefix == axle)
+    joint = model.joint(corner.joint)
+    stops = [a for a in range(model.nu) if model.actuator(a).name.startswith(f"{axle}bump_stop_")]
+    assert stops
+    for deflection in (0.0, 0.004, 0.012, 0.03, 0.04):  # beyond contact
+        d.qpos[:] = eq.qpos
+        # compression from ride height (a preloaded corner's is joint coordinate 0; at
+        # rest the half car's body pitch leaves it a few 1e-7 m off): clearance +
+        # deflection, along the joint's sign
+        ride = 0.0 if corner.preloaded else eq.qpos[joint.qposadr[0]]
+        d.qpos[joint.qposadr[0]] = ride - corner.sign * (0.02 + deflection)
+        d.qvel[:] = 0.0
+        mujoco.mj_forward(model, d)
+        along_extension = corner.sign * d.actuator_force[stops].sum()
+        x = [0.0, 0.005, 0.010, 0.015, 0.020, 0.025, 0.030]
+        f = [0, 300, 900, 2000, 4000, 7500, 13000]
+        expected = np.interp(deflection, x, f) + max(deflection - 0.03, 0.0) * 5500 / 0.005
+        assert along_extension == pytest.approx(expected, abs=1e-6)
