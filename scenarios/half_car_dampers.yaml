@@ -34,8 +34,8 @@ road:
 speed: [8.0, 14.0]                # m/s
 speed_combine: max
 simulation:
-  timestep: 0.00025               # s, RK4: 0.5 ms is 0.61 % off the reference (docs/nonlinear.md)
-  integrator: rk4
+  timestep: 0.0005                # s: implicitfast and Euler hold 0.5 % here, RK4 not even at 0.25 ms
+  integrator: implicitfast
 design:
   ks_f: [15000, 80000]            # N/m
   ks_r: [15000, 80000]            # N/m
