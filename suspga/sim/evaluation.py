@@ -103,7 +103,11 @@ class Evaluator:
     def responses(self, designs: Sequence[Mapping[str, float]]) -> Responses:
         """Time histories of a few designs (one chunk), for logs and figures."""
         params = [self.scenario.parameters(d) for d in designs]
-        return self.simulator.simulate_chunk(params)
+        return self._derived(self.simulator.simulate_chunk(params), params)
+
+    def _derived(self, responses: Responses, params: Sequence[Mapping[str, float]]) -> Responses:
+        derive = self.scenario.kind.derive
+        return responses if derive is None else derive(responses, params)
 
     def evaluate(self, designs: Sequence[Mapping[str, float]]) -> Evaluation:
         """Simulates and scores designs, at every speed of the scenario.
@@ -155,7 +159,10 @@ class Evaluator:
             i = int(np.argmin(metrics["objective"]))
             if metrics["objective"][i] < best_f:
                 best_f = float(metrics["objective"][i])
-                self.last_best = (dict(designs[start + i]), responses.row(i))
+                self.last_best = (
+                    dict(designs[start + i]),
+                    self._derived(responses.row(i), [chunk_params[i]]),
+                )
             for name, values in metrics.items():
                 columns.setdefault(name, []).append(values)
             failure.extend(responses.failure)

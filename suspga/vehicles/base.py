@@ -344,6 +344,9 @@ class Kind:
             (:class:`~suspga.vehicles.components.Corner`, one per suspension).
         components: the scenario's nonlinear choices, (corner prefix, ``CornerSpec``)
             pairs; empty for the linear kind (``components.compose`` fills it).
+        derive: (responses, params per design) -> the responses completed with what
+            only the designs' parameters give (a nonlinear corner's spring and stop
+            forces), for logs and figures; None: nothing to add.
     """
 
     name: str
@@ -369,6 +372,7 @@ class Kind:
     comparison: Mapping[str, float] | None = None
     corners: tuple[Any, ...] = ()
     components: tuple[tuple[str, Any], ...] = ()
+    derive: Callable[[Any, Sequence[Mapping[str, float]]], Any] | None = None
 
     def fitted(self) -> tuple[tuple[Any, Any], ...]:
         """The corners that carry nonlinear components, with their choice: ((

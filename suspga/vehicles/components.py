@@ -128,7 +128,8 @@ class Corner:
             nstep) N, static tyre load (n,) N), read from the sensors named
             :attr:`velocity_sensor` and :attr:`tyre_sensor`.
         fields: the responses attributes holding its (suspension velocity, total tyre
-            force, damper force) read from those sensors and :attr:`damper_sensor`.
+            force, damper force) read from those sensors and :attr:`damper_sensor`, and
+            its (spring force, stop force) that ``Kind.derive`` adds.
         index: its place among the kind's replay springs and wheels.
         sign: +1 when the joint's coordinate is the extension (the body nested in the
             wheel), -1 when it is the compression (the wheel nested in the body).
@@ -144,7 +145,7 @@ class Corner:
     cs: str
     static_load: Callable[[Mapping[str, float]], float]
     responses: Callable[[Any], tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]
-    fields: tuple[str, str, str]
+    fields: tuple[str, str, str, str, str]
     index: int = 0
     sign: float = 1.0
     preloaded: bool = False
@@ -616,7 +617,7 @@ def _compose(kind: Any, chosen: dict[str, CornerSpec]) -> Any:
             parameters[key] = Parameter(key, key, unit, description, None, signed=signed)
         metrics.update({corner.prefix + k: u for k, u in METRICS.items()})
         sensors += [corner.velocity_sensor, corner.tyre_sensor]
-        velocity, tyre, damper = corner.fields
+        velocity, tyre, damper, spring, stop = corner.fields
         where = corner.prefix.rstrip("_").replace("_", " ")
         where = f"{where} " if where else ""
         signals += [
@@ -627,6 +628,20 @@ def _compose(kind: Any, chosen: dict[str, CornerSpec]) -> Any:
             Plot(corner.prefix + "tire_load", _sentence(f"{where}total tyre force (N)"),
                  (corner.prefix + "tire_load",))
         )  # fmt: skip
+        signals.append(Signal(corner.prefix + "spring_force", spring, "N", f"{where}spring force"))
+        forces = [corner.prefix + "spring_force"]
+        if spec.bump_stop or spec.rebound_stop:
+            signals.append(
+                Signal(corner.prefix + "stop_force", stop, "N", f"{where}stop force (+ = up)")
+            )
+            forces.append(corner.prefix + "stop_force")
+        plots.append(
+            Plot(
+                corner.prefix + "spring_stop_force",
+                _sentence(f"{where}spring and stop forces on the body (N)"),
+                tuple(forces),
+            )
+        )
         if spec.damper != "linear":
             sensors.append(corner.damper_sensor)
             signals.append(
@@ -661,12 +676,30 @@ def _compose(kind: Any, chosen: dict[str, CornerSpec]) -> Any:
             airborne[wheel] = tyre[index] <= AIRBORNE_RATIO * static[index]
         return replace(drawn, springs=tuple(springs), airborne=airborne)
 
+    def derive(responses: Any, params: Sequence[Mapping[str, float]]) -> Any:
+        """Each corner's spring force (N, + = up on the body, the static load
+        included) and its stops' (bump minus rebound), from its travel."""
+        changes = {}
+        for corner in corners:
+            travel = corner.responses(responses)[0]
+            springs, stops = [], []
+            for i, p in enumerate(params):
+                fitted = Fitted(chosen[corner.prefix], corner_values(corner, p))
+                d_s = fitted.static_compression(corner.static_load(p))
+                springs.append(fitted.spring_force(d_s - travel[i]))
+                bump, rebound = fitted.stop_force(travel[i])
+                stops.append(bump - rebound)
+            changes[corner.fields[3]] = np.array(springs)
+            changes[corner.fields[4]] = np.array(stops)
+        return replace(responses, **changes)
+
     return replace(
         kind,
         parameters=parameters,
         metrics=metrics,
         sensors=tuple(sensors),
         ride_metrics=ride_metrics,
+        derive=derive,
         signals=tuple(signals),
         plots=tuple(plots),
         rig=rig,
@@ -687,11 +720,8 @@ def from_json(text: str) -> tuple[tuple[str, CornerSpec], ...]:
     """Components from :func:`to_json`."""
     out = []
     for prefix, fields in json.loads(text):
-        table = fields.pop("table")
-        out.append(
-            (
-                prefix,
-                CornerSpec(**fields, table=None if table is None else tuple(map(tuple, table))),
-            )
-        )
+        for key in ("table", "bump_table", "rebound_table"):  # JSON lists back to tuples
+            if fields.get(key) is not None:
+                fields[key] = tuple(map(tuple, fields[key]))
+        out.append((prefix, CornerSpec(**fields)))
     return tuple(out)

@@ -138,7 +138,9 @@ class HalfCarResponses(BatchRows):
         front_tire_load_n, rear_tire_load_n: total tyre forces, N, when the model
             records them (nonlinear components at that axle), else None;
         front_damper_force_n, rear_damper_force_n: a nonlinear damper's force, N
-            (+ = resisting extension), else None.
+            (+ = resisting extension), else None;
+        front_spring_force_n, ..._stop_force_n: a nonlinear axle's spring and stop
+            forces on the body, N (``Kind.derive``), else None.
     """
 
     time_s: np.ndarray
@@ -162,6 +164,10 @@ class HalfCarResponses(BatchRows):
     rear_tire_load_n: np.ndarray | None = None
     front_damper_force_n: np.ndarray | None = None
     rear_damper_force_n: np.ndarray | None = None
+    front_spring_force_n: np.ndarray | None = None
+    rear_spring_force_n: np.ndarray | None = None
+    front_stop_force_n: np.ndarray | None = None
+    rear_stop_force_n: np.ndarray | None = None
 
 
 def extract(r: Readout) -> HalfCarResponses:
@@ -232,7 +238,13 @@ def _corner(axle: str, index: int) -> Corner:
         f"cs_{suffix}",
         static_load,
         responses,
-        (f"{axle}_susp_velocity_mps", f"{axle}_tire_load_n", f"{axle}_damper_force_n"),
+        (
+            f"{axle}_susp_velocity_mps",
+            f"{axle}_tire_load_n",
+            f"{axle}_damper_force_n",
+            f"{axle}_spring_force_n",
+            f"{axle}_stop_force_n",
+        ),
         index=index,
         sign=-1.0,
         preloaded=True,

@@ -92,6 +92,9 @@ class QuarterCarResponses(BatchRows):
             when the model records it (as ``susp_velocity_mps``), else None.
         damper_force_n: a nonlinear damper's force (N, + = resisting extension) when
             the model records it, else None.
+        spring_force_n, stop_force_n: with nonlinear components, the spring's force
+            (N, up on the body, static load included) and the stops' (N, + = up),
+            from the travel and the design (``Kind.derive``), else None.
     """
 
     time_s: np.ndarray
@@ -106,6 +109,8 @@ class QuarterCarResponses(BatchRows):
     susp_velocity_mps: np.ndarray | None = None
     tire_load_n: np.ndarray | None = None
     damper_force_n: np.ndarray | None = None
+    spring_force_n: np.ndarray | None = None
+    stop_force_n: np.ndarray | None = None
 
 
 def extract(r: Readout) -> QuarterCarResponses:
@@ -145,7 +150,7 @@ CORNERS = (
         "cs",
         static_weight("ms"),
         corner_responses,
-        ("susp_velocity_mps", "tire_load_n", "damper_force_n"),
+        ("susp_velocity_mps", "tire_load_n", "damper_force_n", "spring_force_n", "stop_force_n"),
     ),
 )
 

@@ -5,6 +5,7 @@ marks the wheel off the road and an engaged stop, the report draws the dyno curv
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from mcap.reader import make_reader
 from mcap_protobuf.decoder import DecoderFactory
 
@@ -27,6 +28,15 @@ def test_a_pothole_run_logs_replays_and_reports_its_components(tmp_path):
     spec = dict(kind.components)[""]
     expected = Fitted(spec, params).damper_force(np.asarray(best["susp_vel"]))
     np.testing.assert_allclose(best["damper_force"], expected, rtol=1e-9, atol=1e-6)
+    # the spring carries the body at rest; the stops push by their rate beyond clearance
+    spring, stop, travel = (np.asarray(best[k]) for k in ("spring_force", "stop_force", "travel"))
+    assert spring[0] == pytest.approx(data["vehicle"]["sprung_mass"] * 9.81, rel=1e-9)
+    bump, rebound = data["vehicle"]["bump_stop"], data["vehicle"]["rebound_stop"]
+    expected_stop = bump["stiffness"] * np.maximum(-bump["clearance"] - travel, 0.0) - rebound[
+        "stiffness"
+    ] * np.maximum(travel - rebound["clearance"], 0.0)
+    np.testing.assert_allclose(stop, expected_stop, rtol=1e-9, atol=1e-6)
+    assert np.any(stop > 0)  # it hit the bump stop
     tyre = np.asarray(best["tire_load"])
     assert tyre.min() >= 0.0 and np.any(tyre == 0.0)  # it left the road; it never pulled
     assert payload["metrics"]["airborne_time_s"] > 0

@@ -525,3 +525,16 @@ def test_tabulated_stop_force_is_its_table(axle):
         f = [0, 300, 900, 2000, 4000, 7500, 13000]
         expected = np.interp(deflection, x, f) + max(deflection - 0.03, 0.0) * 5500 / 0.005
         assert along_extension == pytest.approx(expected, abs=1e-6)
+
+
+def test_components_round_trip_through_a_log_s_json():
+    from suspga.vehicles.components import from_json, to_json
+
+    data = pothole_mapping(
+        damper={"kind": "table", "path": str(DATA / "damper_dyno.csv")},
+        bump_stop={"clearance": 0.02, "table": str(DATA / "elastomer_stop.csv")},
+    )
+    scen = config.from_mapping(data)
+    back = from_json(to_json(scen.components))
+    assert back == scen.components
+    assert compose(KINDS["quarter_car"], back) is scen.kind  # hashable: the same kind
