@@ -128,7 +128,7 @@ def cmd_road(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
         )
         out.write(f"rms elev.  {1000 * info['rms_elevation_m']:.2f} mm\n")
         out.write(f"IRI        {result.iri_m_per_km:.3f} m/km ({result.iri_in_per_mi:.1f} in/mi)\n")
-        out.write(f"run        {info['duration_s']:.3f} s at {scen.speed_mps:g} m/s\n")
+        out.write(f"run        {_drives(scen)}\n")
         if args.plot is not None:
             out.write(f"figure     {args.plot}\n")
 
@@ -157,15 +157,18 @@ def cmd_simulate(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
     return 0
 
 
+def _drives(scen: Scenario) -> str:
+    """``7.500 s at 8 m/s, 4.285 s at 14 m/s``: each speed's run."""
+    dt = scen.simulation.timestep_s
+    return ", ".join(f"{(scen.at_speed(v).nstep - 1) * dt:.3f} s at {v:g} m/s" for v in scen.speeds)
+
+
 def _scenario_header(out: IO[str], scen: Scenario) -> None:
     out.write(f"scenario  {scen.name}  ({scen.source})\n")
     dt = scen.simulation.timestep_s
-    drives = ", ".join(
-        f"{(scen.at_speed(v).nstep - 1) * dt:.3f} s at {v:g} m/s" for v in scen.speeds
-    )
     combine = f" ({scen.speed_combine} over the speeds)" if len(scen.speeds) > 1 else ""
     out.write(
-        f"road      {drives}{combine}, dt {dt:g} s, {scen.simulation.integrator}"
+        f"road      {_drives(scen)}{combine}, dt {dt:g} s, {scen.simulation.integrator}"
         + (f", tyre envelope {scen.road_envelope_m:g} m" if scen.road_envelope_m else "")
         + "\n"
     )
