@@ -395,13 +395,17 @@ class Kind:
         self, best: Mapping[str, float], low: Mapping[str, float], high: Mapping[str, float]
     ) -> dict[str, dict[str, float]]:
         """The harder and softer designs shown beside the optimum (the report's Figs.
-        8-11): the kind's ``comparison`` genes for the harder one, and for the softer
+        8-11): the kind's ``comparison`` genes for the harder one (within the bounds),
+        and for the softer
         the harder mirrored about the optimum gene by gene on a log scale,
         best^2/harder, within the bounds. Empty when the kind has none or the run's
         genes include none of them."""
         if not self.comparison or not set(self.comparison) & set(best):
             return {}
-        harder = {**best, **{k: v for k, v in self.comparison.items() if k in best}}
+        harder = {
+            **best,
+            **{k: min(max(v, low[k]), high[k]) for k, v in self.comparison.items() if k in best},
+        }
         softer = {
             k: (min(max(best[k] ** 2 / harder[k], low[k]), high[k]) if k in self.comparison else v)
             for k, v in best.items()

@@ -233,7 +233,14 @@ def agreement(
 
 def scenario_metrics(scen: Any, design: Mapping[str, float]) -> dict[str, float]:
     """The reference's metrics of one design of a one-speed quarter-car or half-car
-    scenario (``config.Scenario.at_speed``), name -> value."""
+    scenario (``config.Scenario.at_speed``), name -> value.
+
+    Raises:
+        ValueError: the scenario's tyres envelop the road (the reference is a point
+            follower).
+    """
+    if scen.road_envelope_m:
+        raise ValueError("the nonlinear reference follows the road at a point: no envelope")
     p = scen.parameters(design)
     chosen = dict(scen.kind.components)
     t = scen.road_input().time_s

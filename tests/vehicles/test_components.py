@@ -538,3 +538,19 @@ def test_components_round_trip_through_a_log_s_json():
     back = from_json(to_json(scen.components))
     assert back == scen.components
     assert compose(KINDS["quarter_car"], back) is scen.kind  # hashable: the same kind
+
+
+def test_comparison_designs_stay_within_the_bounds():
+    scen = pothole()  # ks in [15000, 60000]; the report's harder design has ks 120,000
+    low = {g.name: g.low for g in scen.genes}
+    high = {g.name: g.high for g in scen.genes}
+    others = scen.kind.comparison_designs({"ks": 30000.0}, low, high)
+    assert others["harder"]["ks"] == 60000.0  # clipped to the bound
+    assert others["softer"]["ks"] == 15000.0  # 30000^2 / 60000
+
+
+def test_the_reference_refuses_an_enveloped_road():
+    data = pothole_mapping()
+    data["road"]["envelope"] = 0.2
+    with pytest.raises(ValueError, match="no envelope"):
+        nonlinear_reference.scenario_metrics(config.from_mapping(data), {})
