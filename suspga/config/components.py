@@ -86,8 +86,8 @@ def _corner(veh: Reader, prefix: str, base_dir: Path) -> tuple[CornerSpec, dict[
             source = str(path)
             curve = read_damper_table(path, file=r.file, key=r.sub("path"))
             table = (tuple(curve.velocity_mps.tolist()), tuple(curve.force_n.tolist()))
-    spring = "linear"
-    r = _section(veh, prefix + "spring", {"kind", "k2", "k3"})
+    spring, spring_table = "linear", None
+    r = _section(veh, prefix + "spring", {"kind", "k2", "k3", "path"})
     if r is not None:
         spring = r.choice("kind", SPRING_KINDS)
         for key in ("k2", "k3"):
@@ -95,6 +95,18 @@ def _corner(veh: Reader, prefix: str, base_dir: Path) -> tuple[CornerSpec, dict[
                 if spring != "progressive":
                     raise r.error(key, "only for kind: progressive")
                 values["spring_" + key] = r.number(key, minimum=0.0)
+        if spring == "table":
+            path = (base_dir / r.string("path")).resolve()
+            x, f = read_stop_table(path, file=r.file, key=r.sub("path"), what="spring table")
+            if np.any(np.diff(f) <= 0):
+                raise InputError(
+                    f"spring table {path.name}: its force must rise with the compression",
+                    file=r.file,
+                    key=r.sub("path"),
+                )
+            spring_table = (tuple(x.tolist()), tuple(f.tolist()))
+        elif r.has("path"):
+            raise r.error("path", "only for kind: table")
     stops, tables = {}, {}
     for stop in ("bump_stop", "rebound_stop"):
         r = _section(veh, prefix + stop, {"clearance", "stiffness", "table"})
@@ -123,6 +135,7 @@ def _corner(veh: Reader, prefix: str, base_dir: Path) -> tuple[CornerSpec, dict[
         table=table,
         table_source=source,
         spring=spring,
+        spring_table=spring_table,
         bump_stop=stops["bump_stop"],
         rebound_stop=stops["rebound_stop"],
         bump_table=tables["bump_stop"],
@@ -173,16 +186,18 @@ def _read_rows(path: Path, fail) -> tuple[np.ndarray, np.ndarray]:
     return x, y
 
 
-def read_stop_table(path: Path, *, file: str, key: str) -> tuple[np.ndarray, np.ndarray]:
-    """An elastomer stop's curve: deflection beyond contact (m) and force (N), from
-    (0, 0), the force never falling.
+def read_stop_table(
+    path: Path, *, file: str, key: str, what: str = "stop table"
+) -> tuple[np.ndarray, np.ndarray]:
+    """An elastomer stop's curve (deflection beyond contact, m; force, N) or a
+    spring's (compression from its free length): from (0, 0), the force never falling.
 
     Raises:
         InputError: naming the scenario ``file``, ``key`` and the table's problem.
     """
 
     def fail(problem: str) -> InputError:
-        return InputError(f"stop table {path.name}: {problem}", file=file, key=key)
+        return InputError(f"{what} {path.name}: {problem}", file=file, key=key)
 
     x, f = _read_rows(path, fail)
     if x[0] != 0.0 or f[0] != 0.0:

@@ -285,6 +285,19 @@ def _complete_components(veh: Reader, kind: Kind, base: dict[str, float], genes:
     """Every component parameter a corner uses has a value or is a gene (the motion
     ratio defaults to 1); a nonlinear damper replaces the corner's linear damping."""
     for corner, spec in kind.fitted():
+        if spec.spring == "table":
+            if corner.ks in genes:
+                raise InputError(
+                    f"the spring table replaces the linear spring {corner.ks}: not a gene here",
+                    file=veh.file,
+                    key=f"design.{corner.ks}",
+                )
+            # for the metrics that take a rate (the body frequency): the table's at ride
+            values = corner_values(corner, {**base, corner.ks: 0.0, corner.cs: 0.0})
+            fitted = Fitted(spec, values)
+            base[corner.ks] = fitted.spring_rate(
+                fitted.static_compression(corner.static_load(base))
+            )
         if spec.damper != "linear":
             if corner.cs in genes:
                 raise InputError(

@@ -42,7 +42,7 @@ from suspga.vehicles.base import GRAVITY_MPS2, Parameter, Plot, Signal
 
 BAND_M = 1e3  # the far edge of a one-sided stop's dead band: never reached
 DAMPER_KINDS = ("linear", "bilinear", "table")
-SPRING_KINDS = ("linear", "progressive")
+SPRING_KINDS = ("linear", "progressive", "table")
 
 
 @dataclass(frozen=True)
@@ -186,7 +186,10 @@ class CornerSpec:
             motion ratio): (velocities m/s, forces N), tuples so that the choice
             hashes.
         table_source: where the table came from (for messages).
-        spring: ``linear`` or ``progressive`` (``spring_k2``, ``spring_k3``).
+        spring: ``linear``, ``progressive`` (``spring_k2``, ``spring_k3``) or ``table``.
+        spring_table: for ``table``: force against compression from its unloaded
+            length ((m, ...), (N, ...), from (0, 0)); it carries nothing beyond its
+            free length and continues with its last slope.
         bump_stop, rebound_stop: whether each stop is fitted (its clearance and
             stiffness are design values).
         bump_table, rebound_table: a stop's force against its deflection beyond
@@ -204,6 +207,9 @@ class CornerSpec:
     lift_off: bool = False
     bump_table: tuple[tuple[float, ...], tuple[float, ...]] | None = field(default=None, repr=False)
     rebound_table: tuple[tuple[float, ...], tuple[float, ...]] | None = field(
+        default=None, repr=False
+    )
+    spring_table: tuple[tuple[float, ...], tuple[float, ...]] | None = field(
         default=None, repr=False
     )
 
@@ -294,6 +300,8 @@ class Fitted:
         """Spring force (N, + = pushing the body up) at compressions from its unloaded
         length."""
         d = np.asarray(compression_m)
+        if self.spec.spring == "table":
+            return np.where(d > 0.0, stop_curve(self.spec.spring_table).force(d), 0.0)
         f = self.values["ks"] * d
         if self.spec.spring == "progressive":
             f = f + self.values["spring_k2"] * d**2 + self.values["spring_k3"] * d**3
@@ -301,6 +309,11 @@ class Fitted:
 
     def static_compression(self, load_n: float) -> float:
         """The spring's compression (m) under its static load."""
+        if self.spec.spring == "table":
+            x, f = (np.array(a, dtype=float) for a in self.spec.spring_table)
+            if load_n <= f[-1]:
+                return float(np.interp(load_n, f, x))
+            return float(x[-1] + (load_n - f[-1]) * (x[-1] - x[-2]) / (f[-1] - f[-2]))
         ks = self.values["ks"]
         if self.spec.spring == "linear":
             return load_n / ks
@@ -354,6 +367,27 @@ class Fitted:
             rebound = self.stop_law("rebound", np.maximum(t - v["rebound_stop_clearance"], 0.0))
         return bump, rebound
 
+    def spring_rate(self, compression_m: float) -> float:
+        """The tabulated spring's rate (N/m) at a compression: its segment's slope."""
+        curve = stop_curve(self.spec.spring_table)
+        x = curve.velocity_mps
+        i = int(np.clip(np.searchsorted(x, compression_m, side="right") - 1, 0, len(x) - 2))
+        return float((curve.force_n[i + 1] - curve.force_n[i]) / (x[i + 1] - x[i]))
+
+    def spring_terms(self, ref: float, sign: float) -> list[tuple[float, ...]]:
+        """A tabulated spring as clamped affine actuators on its joint: (b0, b1, lo,
+        hi) per segment, force ``clip(b0 + b1 q, lo, hi)`` at joint coordinate q, for a
+        joint whose unloaded length is at q = ``ref`` and whose extension is ``sign``
+        q: the joint force is sign S(d), d = sign (ref - q)."""
+        x, f = (np.array(a, dtype=float) for a in self.spec.spring_table)
+        # H(u) = -sign S(-sign u), u = q - ref: rising through 0 at the free length,
+        # flat beyond it (the spring unseated)
+        if sign > 0:
+            u, h = np.concatenate([-x[::-1], [1.0]]), np.concatenate([-f[::-1], [0.0]])
+        else:
+            u, h = np.concatenate([[-1.0], x]), np.concatenate([[0.0], f])
+        return [(b0 - b2 * ref, b2, lo, hi) for b0, b2, lo, hi in DamperCurve(u, h).terms()]
+
     def stop_terms(self, stop: str, ride: float, sign: float) -> list[tuple[float, ...]]:
         """A tabulated stop as clamped affine actuators on its joint: per segment
         (b0, b1, lo, hi), force ``clip(b0 + b1 q, lo, hi)`` at joint coordinate q,
@@ -397,6 +431,7 @@ def _names(corner: Corner, prefix: str) -> dict[str, str]:
         "rebound_stop": base + "rebound_stop",
         "bump_table": base + "bump_stop_",
         "rebound_table": base + "rebound_stop_",
+        "spring_table": base + "spring_",
     }
 
 
@@ -430,23 +465,34 @@ def add_to_spec(spec: Any, corner: Corner, chosen: CornerSpec, values: Mapping[s
             tendon.springlength = [-BAND_M, BAND_M]  # placed per design (:func:`write`)
             continue
         ride = _ride(corner, fitted, values, None)
-        for i, (b0, b1, lo, hi) in enumerate(fitted.stop_terms(stop, ride, corner.sign)):
-            act = spec.add_actuator(
-                name=f"{names[f'{stop}_table']}{i}",
-                target=corner.joint,
-                trntype=mujoco.mjtTrn.mjTRN_JOINT,
-            )
-            act.gaintype = mujoco.mjtGain.mjGAIN_FIXED
-            act.gainprm[0] = 0.0
-            act.biastype = mujoco.mjtBias.mjBIAS_AFFINE
-            act.biasprm[:3] = [b0, b1, 0.0]
-            act.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
-            act.forcerange = [lo, hi]
-            act.ctrllimited = mujoco.mjtLimited.mjLIMITED_FALSE
+        for i, term in enumerate(fitted.stop_terms(stop, ride, corner.sign)):
+            _position_actuator(mujoco, spec, f"{names[f'{stop}_table']}{i}", corner.joint, term)
+    if chosen.spring == "table":
+        ref = corner.sign * fitted.static_compression(corner.static_load(values))
+        ref = ref if corner.preloaded else 0.0
+        for i, (b0, b1, lo, hi) in enumerate(fitted.spring_terms(ref, corner.sign)):
+            _position_actuator(mujoco, spec, f"{names['spring_table']}{i}", corner.joint,
+                               (b0, b1, lo, hi))  # fmt: skip
+        spec.joint(corner.joint).stiffness[0] = 0.0
     if chosen.lift_off:
         tyre = spec.actuator(corner.tyre)
         tyre.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
         tyre.forcerange = [0.0, np.inf]
+
+
+def _position_actuator(
+    mujoco: Any, spec: Any, name: str, joint: str, term: tuple[float, ...]
+) -> None:
+    """A clamped affine actuator on a joint's position: clip(b0 + b1 q, lo, hi)."""
+    b0, b1, lo, hi = term
+    act = spec.add_actuator(name=name, target=joint, trntype=mujoco.mjtTrn.mjTRN_JOINT)
+    act.gaintype = mujoco.mjtGain.mjGAIN_FIXED
+    act.gainprm[0] = 0.0
+    act.biastype = mujoco.mjtBias.mjBIAS_AFFINE
+    act.biasprm[:3] = [b0, b1, 0.0]
+    act.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
+    act.forcerange = [lo, hi]
+    act.ctrllimited = mujoco.mjtLimited.mjLIMITED_FALSE
 
 
 def write(
@@ -475,6 +521,16 @@ def write(
         if corner.preloaded:  # rest at q = 0 under the static load: ref = sign * d_s
             load = corner.static_load(values)
             model.qpos_spring[qadr] = corner.sign * fitted.static_compression(load)
+    if chosen.spring == "table":  # the actuators are the spring: no joint stiffness
+        model.jnt_stiffness[joint.id] = 0.0
+        ref = 0.0
+        if corner.preloaded:  # rest at q = 0: the free length at sign * d_s
+            ref = corner.sign * fitted.static_compression(corner.static_load(values))
+        model.qpos_spring[qadr] = ref
+        for i, (b0, b1, lo, hi) in enumerate(fitted.spring_terms(ref, corner.sign)):
+            a = model.actuator(f"{names['spring_table']}{i}").id
+            model.actuator_biasprm[a, :3] = [b0, b1, 0.0]
+            model.actuator_forcerange[a] = [lo, hi]
     if chosen.bump_stop or chosen.rebound_stop:
         ride = _ride(corner, fitted, values, float(model.qpos_spring[qadr]))
         v = fitted.values
@@ -720,7 +776,7 @@ def from_json(text: str) -> tuple[tuple[str, CornerSpec], ...]:
     """Components from :func:`to_json`."""
     out = []
     for prefix, fields in json.loads(text):
-        for key in ("table", "bump_table", "rebound_table"):  # JSON lists back to tuples
+        for key in ("table", "bump_table", "rebound_table", "spring_table"):  # lists to tuples
             if fields.get(key) is not None:
                 fields[key] = tuple(map(tuple, fields[key]))
         out.append((prefix, CornerSpec(**fields)))

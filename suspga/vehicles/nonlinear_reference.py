@@ -38,7 +38,8 @@ ATOL = 1e-13
 
 def suspension_force(spec: CornerSpec, values: Mapping[str, float]):
     """The suspension's force on the body (N, + = up) at an extension e (m, from ride
-    height) and its rate v (m/s), written out for scalars: spring, damper, stops.
+    height) and its rate v (m/s), written out for scalars: spring (linear,
+    progressive or tabulated), damper, stops.
 
     The same laws as ``components.Fitted`` (the definitions the MuJoCo build is tested
     against), written again here in plain floats (and faster so): the spring
@@ -68,9 +69,14 @@ def suspension_force(spec: CornerSpec, values: Mapping[str, float]):
         i = min(max(bisect.bisect_right(vs, v) - 1, 0), len(vs) - 2)
         return fs[i] + (v - vs[i]) * (fs[i + 1] - fs[i]) / (vs[i + 1] - vs[i])
 
+    spring_law = _stop_law(spec.spring == "table", spec.spring_table, None)
+
     def force(e: float, v: float) -> float:
         d = d_s - e
-        spring = ks * d + k2 * d * d + k3 * d * d * d
+        if spec.spring == "table":
+            spring = spring_law(d) if d > 0.0 else 0.0
+        else:
+            spring = ks * d + k2 * d * d + k3 * d * d * d
         bump = bump_law(-cb - e) if e < -cb else 0.0
         rebound = rebound_law(e - cr) if e > cr else 0.0
         return spring - damper(v) + bump - rebound

@@ -90,6 +90,20 @@ SCENARIO_CASES = {
         )[1],
         ["vehicle.bump_stop.table", "not both"],
     ),
+    "spring table flat": (
+        lambda p: (
+            p.joinpath("coil.csv").write_text("0,0\n0.05,1500\n0.1,1500\n"),
+            pothole_mapping(spring={"kind": "table", "path": "coil.csv"}),
+        )[1],
+        ["vehicle.spring.path", "coil.csv", "must rise"],
+    ),
+    "spring table beside a ks gene": (
+        lambda p: (
+            p.joinpath("coil.csv").write_text("0,0\n0.05,1500\n0.2,9000\n"),
+            pothole_mapping(spring={"kind": "table", "path": "coil.csv"}),
+        )[1],
+        ["design.ks", "replaces the linear spring"],
+    ),
     "negative stop clearance": (
         lambda p: pothole_mapping(bump_stop={"clearance": -0.01, "stiffness": 1e5}),
         ["vehicle.bump_stop.clearance", "at least 0"],

@@ -494,21 +494,27 @@ def test_tabulated_stops_match_the_reference():
     assert_matches_reference(scen, designs)
 
 
-@pytest.mark.parametrize("axle", ["", "front_"])
-def test_tabulated_stop_force_is_its_table(axle):
-    table = str(DATA / "elastomer_stop.csv")
-    if axle:
-        data = copy.deepcopy(HALF_POTHOLE)
-        data["vehicle"]["front_bump_stop"] = {"clearance": 0.02, "table": table}
-        data["design"] = {"ks_f": [15000, 80000], "ks_r": [15000, 80000]}
-    else:
-        data = pothole_mapping(bump_stop={"clearance": 0.02, "table": table})
+def corner_model(axle: str, section: str, spec: dict, design: dict):
+    """A quarter car (axle "") or half car with one component section replaced: (the
+    scenario, its model, data, equilibrium, the corner and its joint)."""
+    data = copy.deepcopy(HALF_POTHOLE) if axle else pothole_mapping()
+    data["vehicle"][axle + section] = spec
+    data["design"] = design
     scen = config.from_mapping(data)
     model = build_model(scen)
     d = mujoco.MjData(model)
     eq = static_equilibrium(model, d)
     corner = next(c for c in scen.kind.corners if c.prefix == axle)
-    joint = model.joint(corner.joint)
+    return scen, model, d, eq, corner, model.joint(corner.joint)
+
+
+@pytest.mark.parametrize("axle", ["", "front_"])
+def test_tabulated_stop_force_is_its_table(axle):
+    table = str(DATA / "elastomer_stop.csv")
+    design = {"ks_f": [15000, 80000], "ks_r": [15000, 80000]} if axle else {"ks": [15000, 60000]}
+    _, model, d, eq, corner, joint = corner_model(
+        axle, "bump_stop", {"clearance": 0.02, "table": table}, design
+    )
     stops = [a for a in range(model.nu) if model.actuator(a).name.startswith(f"{axle}bump_stop_")]
     assert stops
     for deflection in (0.0, 0.004, 0.012, 0.03, 0.04):  # beyond contact
@@ -554,3 +560,51 @@ def test_the_reference_refuses_an_enveloped_road():
     data["road"]["envelope"] = 0.2
     with pytest.raises(ValueError, match="no envelope"):
         nonlinear_reference.scenario_metrics(config.from_mapping(data), {})
+
+
+def test_tabulated_spring_matches_the_reference():
+    data = pothole_mapping(
+        damper=None,
+        bump_stop=None,
+        rebound_stop=None,
+        tire=None,
+        spring={"kind": "table", "path": str(DATA / "spring_table.csv")},
+    )
+    data["simulation"]["timestep"] = 0.000125  # as for the progressive spring
+    data["design"] = {"cs": [800, 6000]}
+    scen = config.from_mapping(data)
+    # ks stands for the table's rate at ride height (its static compression under
+    # 400 kg is on the 0.10-0.15 m segment: 50,000 N/m)
+    assert scen.parameters()["ks"] == pytest.approx(50000.0)
+    designs = [{"cs": c} for c in (800.0, 1500.0, 2500.0, 4000.0, 6000.0)]
+    assert_matches_reference(scen, designs)
+
+
+@pytest.mark.parametrize("axle", ["", "rear_"])
+def test_tabulated_spring_force_is_its_table(axle):
+    table = str(DATA / "spring_table.csv")
+    design = {"ks_f": [15000, 80000]} if axle else {"knee": [0.05, 0.15]}  # no ks: the table
+    scen, model, d, eq, corner, joint = corner_model(
+        axle, "spring", {"kind": "table", "path": table}, design
+    )
+    p = scen.parameters()
+    load = corner.static_load(p)
+    fitted = Fitted(dict(scen.kind.components)[axle], corner_values(corner, p))
+    d_s = fitted.static_compression(load)
+    assert float(np.interp(d_s, [0, 0.05, 0.1, 0.15, 0.2], [0, 1500, 3000, 5500, 10000])) == (
+        pytest.approx(load, rel=1e-12)
+    )
+    springs = [a for a in range(model.nu) if model.actuator(a).name.startswith(f"{axle}spring_")]
+    assert springs and model.jnt_stiffness[joint.id] == 0.0
+    # free length: where the compression is 0 (a preloaded corner rests at q = 0)
+    free = corner.sign * d_s if corner.preloaded else 0.0
+    for compression in (-0.02, 0.0, 0.03, 0.12, 0.25):
+        d.qpos[:] = eq.qpos
+        d.qpos[joint.qposadr[0]] = free - corner.sign * compression
+        d.qvel[:] = 0.0
+        mujoco.mj_forward(model, d)
+        along_extension = corner.sign * d.actuator_force[springs].sum()
+        x, f = [0, 0.05, 0.1, 0.15, 0.2], [0, 1500, 3000, 5500, 10000]
+        expected = 0.0 if compression <= 0 else float(np.interp(compression, x, f))
+        expected += max(compression - 0.2, 0.0) * 4500 / 0.05
+        assert along_extension == pytest.approx(expected, abs=1e-6)
