@@ -1,4 +1,9 @@
-"""Ground truth for two genes: the objective on a grid, polished by a local optimiser."""
+"""Ground truth for two genes: the objective on a grid, polished from its best cells.
+
+The grid's best cell need not be the optimum's cell (a penalty kink, a second basin),
+and a quasi-Newton polish stops short of a bound or a kink, so the polish starts from
+the grid's best local minima and each L-BFGS-B result is refined by a bound-aware
+compass search (steps clipped onto the bounds, halved down to 1e-9 of the range)."""
 
 from __future__ import annotations
 
@@ -33,15 +38,16 @@ class Landscape:
     optimum_objective: float
 
 
-def landscape(problem: CachedObjective, *, grid: int = 41) -> Landscape:
-    """Evaluates a ``grid`` x ``grid`` lattice over the bounds and polishes its best point.
+def landscape(problem: CachedObjective, *, grid: int = 41, starts: int = 4) -> Landscape:
+    """Evaluates a ``grid`` x ``grid`` lattice over the bounds and polishes it.
 
     Args:
         problem: the objective over exactly two genes.
         grid: points per axis (at least 3).
+        starts: how many of the grid's best local minima the polish starts from.
 
     Returns:
-        The landscape and its true optimum (the better of the grid best and its polish).
+        The landscape and its true optimum (the best of the grid and every polish).
     """
     space = problem.space
     if space.dim != 2:
@@ -51,11 +57,16 @@ def landscape(problem: CachedObjective, *, grid: int = 41) -> Landscape:
     values = problem(mesh).reshape(grid, grid)
     i = int(np.argmin(values))
     grid_best, grid_f = mesh[i], float(values.flat[i])
-    polished = local_search(problem, grid_best, step=0.1 / (grid - 1))
-    if polished.objective < grid_f:
-        optimum, optimum_f = polished.best, polished.objective
-    else:
-        optimum, optimum_f = grid_best, grid_f
+    optimum, optimum_f = grid_best, grid_f
+    for cell in _best_minima(values, starts):
+        start = mesh[cell]
+        polished = local_search(problem, start, step=0.1 / (grid - 1))
+        x, f = (polished.best, polished.objective)
+        if not f < float(values.flat[cell]):
+            x, f = start, float(values.flat[cell])
+        x, f = compass_search(problem, x, f, step=1.0 / (grid - 1))
+        if f < optimum_f:
+            optimum, optimum_f = x, f
     return Landscape(
         names=(space.names[0], space.names[1]),
         axes=axes,
@@ -65,3 +76,49 @@ def landscape(problem: CachedObjective, *, grid: int = 41) -> Landscape:
         optimum=optimum,
         optimum_objective=optimum_f,
     )
+
+
+def _best_minima(values: np.ndarray, count: int) -> list[int]:
+    """Flat indices of the grid's best cells that are no worse than their eight
+    neighbours (local minima), best first, at most ``count`` (the best cell first)."""
+    padded = np.pad(values, 1, constant_values=np.inf)
+    n, m = values.shape
+    around = [padded[1 + di : 1 + di + n, 1 + dj : 1 + dj + m]
+              for di in (-1, 0, 1) for dj in (-1, 0, 1) if di or dj]  # fmt: skip
+    minima = np.flatnonzero((values <= np.minimum.reduce(around)).ravel())
+    order = minima[np.argsort(values.ravel()[minima], kind="stable")]
+    best = int(np.argmin(values))
+    return [best, *[int(c) for c in order if c != best]][:count]
+
+
+def compass_search(
+    problem: CachedObjective,
+    start: np.ndarray,
+    f_start: float,
+    *,
+    step: float,
+    min_step: float = 1e-9,
+) -> tuple[np.ndarray, float]:
+    """A bound-aware compass (pattern) search in normalised coordinates: from the
+    point, try each gene up and down by ``step`` of its range (clipped onto the
+    bounds), move to the best improvement, else halve the step; stop below
+    ``min_step``. It needs no gradient, so it walks along a bound and settles on a
+    kink.
+
+    Returns:
+        (the best genes, their objective).
+    """
+    space = problem.space
+    u, f = space.normalise(np.asarray(start, float)), float(f_start)
+    h = step
+    while h >= min_step:
+        trial = np.clip(np.vstack([u + h * e for e in (*np.eye(space.dim), *-np.eye(space.dim))]),
+                        0.0, 1.0)  # fmt: skip
+        trial = trial[np.any(trial != u, axis=1)]
+        values = problem(space.denormalise(trial)) if len(trial) else np.empty(0)
+        k = int(np.argmin(values)) if len(values) else -1
+        if k >= 0 and values[k] < f:
+            u, f = trial[k], float(values[k])
+        else:
+            h /= 2.0
+    return space.denormalise(u), f

@@ -1,0 +1,54 @@
+"""The landscape's optimum against a dense reference grid, on analytic objectives whose
+optimum lies on a bound, in a corner and on a kink."""
+
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from suspga.optim.landscape import landscape
+from suspga.optim.problem import CachedObjective, DesignSpace
+
+SPACE = DesignSpace(("ks", "cs"), np.array([40000.0, 10000.0]), np.array([170000.0, 140000.0]))
+
+OBJECTIVES = {
+    # the optimum below the ks bound, on a kink in cs between grid lines
+    "bound and kink": lambda ks, cs: ((ks - 30000) / 1e4) ** 2 + np.abs(cs - 77777) / 1e4 + 10,
+    # a corner: both genes want to go below their bounds
+    "corner": lambda ks, cs: (ks / 1e5) ** 2 + (cs / 1e5) ** 1.5 + 1,
+    # two basins: the grid's best cell is in the shallower one's neighbourhood
+    "two basins": lambda ks, cs: (
+        5.0
+        - 1.0 * np.exp(-(((ks - 60000) / 8000) ** 2 + ((cs - 30000) / 8000) ** 2))
+        - 1.02 * np.exp(-(((ks - 151111) / 2500) ** 2 + ((cs - 118888) / 2500) ** 2))
+    ),
+}
+
+
+def as_problem(f):
+    def evaluate(designs):
+        x = np.array([[d["ks"], d["cs"]] for d in designs])
+        values = f(x[:, 0], x[:, 1])
+        return SimpleNamespace(metrics={"objective": values}, failure=(None,) * len(values))
+
+    return CachedObjective(evaluate, SPACE)
+
+
+@pytest.mark.parametrize("name", sorted(OBJECTIVES))
+def test_landscape_optimum_within_a_hundredth_of_a_percent_of_a_dense_grid(name):
+    f = OBJECTIVES[name]
+    ks, cs = np.meshgrid(
+        np.linspace(40000, 170000, 2601), np.linspace(10000, 140000, 2601), indexing="ij"
+    )
+    dense = float(np.min(f(ks, cs)))
+    land = landscape(as_problem(f), grid=41)
+    assert land.optimum_objective <= dense * (1 + 1e-4), (land.optimum_objective, dense)
+    assert land.optimum_objective <= land.grid_best_objective
+
+
+def test_a_bound_optimum_lands_on_the_bound():
+    land = landscape(as_problem(OBJECTIVES["bound and kink"]), grid=41)
+    assert land.optimum[0] == 40000.0  # exactly on the bound, not short of it
+    assert land.optimum[1] == pytest.approx(77777, abs=1.0)  # on the kink
