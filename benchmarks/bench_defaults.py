@@ -1,0 +1,90 @@
+"""What a user gets from ``suspga optimize`` with its defaults (a benchmark, not a test).
+
+For each two-gene scenario and seed, the GA runs exactly as ``suspga optimize`` runs it
+(the scenario's GA settings and stop rules, no target, no budget of ours), and its
+final design is scored against the truth: the scenario's landscape optimum
+(``suspga landscape``: a grid polished from its best local minima), computed once per
+scenario with the same evaluator. Reported per run: the excess of the final objective
+over the truth, simulations, evaluations, generations, wall time and stop reason; per
+scenario the share of seeds within 0.5 % at stop and the median simulations at stop.
+
+This is issue 18's first measurement on the shipped two-gene scenarios; its problem
+suite (ten or more scenarios kept in the repository) is still to come.
+
+Run: python benchmarks/bench_defaults.py [SCENARIO ...] [--seeds 10] [--grid 41] [--docs]
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import statistics
+import sys
+import time
+
+from _timing import Report
+
+from suspga import config
+from suspga.optim.landscape import landscape
+from suspga.optim.problem import CachedObjective, DesignSpace
+from suspga.sim.evaluation import Evaluator
+from suspga.study import run_study
+
+DEFAULT_SCENARIOS = ("scenarios/paper_pa42.yaml", "scenarios/paper_sine.yaml")
+WITHIN = 0.005  # 0.5 %
+
+
+def truth(scen: config.Scenario, grid: int) -> float:
+    """The landscape optimum's objective."""
+    with Evaluator(scen) as ev:
+        problem = CachedObjective(ev.evaluate, DesignSpace.from_genes(scen.genes))
+        return landscape(problem, grid=grid).optimum_objective
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("scenarios", nargs="*", default=list(DEFAULT_SCENARIOS))
+    parser.add_argument("--seeds", type=int, default=10)
+    parser.add_argument("--grid", type=int, default=41)
+    parser.add_argument("--docs", action="store_true", help="also write docs/performance.md")
+    args = parser.parse_args()
+    out = Report("defaults", "python benchmarks/bench_defaults.py " + " ".join(sys.argv[1:]))
+    for path in args.scenarios:
+        scen = config.load(path)
+        if len(scen.genes) != 2:
+            out.print(f"{scen.name}: {len(scen.genes)} genes, skipped (the truth is a 2-D grid)")
+            continue
+        t0 = time.perf_counter()
+        f_star = truth(scen, args.grid)
+        out.print(
+            f"{scen.name}: truth {f_star:.6g} (landscape, grid {args.grid}, "
+            f"{time.perf_counter() - t0:.0f} s)"
+        )
+        out.print(
+            f"  {'seed':>4} {'excess %':>9} {'sims':>5} {'evals':>6} {'gens':>5} "
+            f"{'wall s':>7}  stop"
+        )
+        rows = []
+        for seed in range(args.seeds):
+            ga = dataclasses.replace(scen.ga, seed=seed)
+            t0 = time.perf_counter()
+            study = run_study(scen, ga.params, seed, stop=ga.stop)
+            wall = time.perf_counter() - t0
+            r = study.result
+            excess = r.objective / f_star - 1.0
+            rows.append((excess, r.simulations))
+            out.print(
+                f"  {seed:>4} {100 * excess:9.3f} {r.simulations:>5} {r.evaluations:>6} "
+                f"{r.history[-1].generation:>5} {wall:7.2f}  {r.stop_reason}"
+            )
+        within = sum(e <= WITHIN for e, _ in rows)
+        out.print(
+            f"  within 0.5 % at stop: {within}/{len(rows)}; median simulations at stop "
+            f"{statistics.median(s for _, s in rows):g}; worst excess "
+            f"{100 * max(e for e, _ in rows):.3f} %\n"
+        )
+    out.write_docs(args.docs)
+
+
+if __name__ == "__main__":
+    main()
