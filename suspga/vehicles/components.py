@@ -417,6 +417,24 @@ def corner_values(corner: Corner, values: Mapping[str, float]) -> dict[str, floa
     return out
 
 
+def sensor_fields(readout: Any, corners: Sequence[Corner]) -> dict[str, np.ndarray | None]:
+    """The responses fields a kind's corners fill from the sensors the builder adds,
+    (n, nstep) each, None where a corner has none (a linear one): the extension rate
+    is ``sign`` times the joint's velocity, the damper force (+ = resisting
+    extension) minus ``sign`` times the joint's actuator force, the tyre's total
+    force its actuator's."""
+    out: dict[str, np.ndarray | None] = {}
+    has = readout.slices
+    for c in corners:
+        velocity, tyre, damper = c.fields[:3]
+        out[velocity] = (
+            c.sign * readout.value(c.velocity_sensor) if c.velocity_sensor in has else None
+        )
+        out[tyre] = readout.value(c.tyre_sensor) if c.tyre_sensor in has else None
+        out[damper] = -c.sign * readout.value(c.damper_sensor) if c.damper_sensor in has else None
+    return out
+
+
 def static_weight(mass: str) -> Callable[[Mapping[str, float]], float]:
     """A static load function: the weight of one mass parameter (N)."""
     return lambda values: values[mass] * GRAVITY_MPS2

@@ -40,7 +40,7 @@ from suspga.vehicles.base import (
     second_order_state_space,
     site_pos,
 )
-from suspga.vehicles.components import Corner
+from suspga.vehicles.components import Corner, sensor_fields
 
 
 def _axle(axle: str) -> tuple[Parameter, ...]:
@@ -190,26 +190,8 @@ def extract(r: Readout) -> HalfCarResponses:
         rear_tire_force_n=r.value("tire_rear_force") - static[:, 1:],
         static_tire_force_n=static,
         failure=r.failure,
-        **_component_responses(r),
+        **sensor_fields(r, CORNERS),
     )
-
-
-def _component_responses(r: Readout) -> dict[str, np.ndarray | None]:
-    """The sensors a nonlinear axle adds: the joint's coordinate is the compression,
-    so the extension rate is minus its velocity and the damper force (+ = resisting
-    extension) is the joint's actuator force itself."""
-    out = {}
-    for axle in ("front", "rear"):
-        has = {name: f"{axle}_{name}" in r.slices for name in CORNER_SENSORS}
-        out[f"{axle}_susp_velocity_mps"] = -r.value(f"{axle}_susp_vel") if has["susp_vel"] else None
-        out[f"{axle}_tire_load_n"] = r.value(f"{axle}_tire_load") if has["tire_load"] else None
-        out[f"{axle}_damper_force_n"] = (
-            r.value(f"{axle}_damper_force") if has["damper_force"] else None
-        )
-    return out
-
-
-CORNER_SENSORS = ("susp_vel", "tire_load", "damper_force")
 
 
 def _corner(axle: str, index: int) -> Corner:

@@ -37,7 +37,7 @@ from suspga.vehicles.base import (
     linear_run,
     registry,
 )
-from suspga.vehicles.components import Corner, static_weight
+from suspga.vehicles.components import Corner, sensor_fields, static_weight
 
 PARAMETERS = registry(
     Parameter(
@@ -130,9 +130,7 @@ def extract(r: Readout) -> QuarterCarResponses:
         tire_force_n=mass[:, None] * r.rate("car_vel", 2),
         static_tire_force_n=static,
         failure=r.failure,
-        susp_velocity_mps=r.value("susp_vel") if "susp_vel" in r.slices else None,
-        tire_load_n=r.value("tire_load") if "tire_load" in r.slices else None,
-        damper_force_n=-r.value("damper_force") if "damper_force" in r.slices else None,
+        **sensor_fields(r, CORNERS),
     )
 
 
