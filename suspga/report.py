@@ -25,6 +25,7 @@ from suspga.optim.landscape import Landscape
 from suspga.roads import iso8608
 from suspga.roads.iri import IriResult
 from suspga.roads.profile import Profile
+from suspga.roads.two_track import Coherence
 from suspga.vehicles import ALL_UNITS
 from suspga.vehicles.base import Plot
 
@@ -44,33 +45,58 @@ def save_figure(fig: plt.Figure, path: Path) -> None:
         plt.close(fig)
 
 
-def road_figure(profile: Profile, roughness: IriResult, title: str, path: Path) -> None:
-    """Profile (with per-segment IRI) and its displacement PSD against ISO 8608 classes.
+def road_figure(
+    profiles: dict[str, Profile],
+    roughness: dict[str, IriResult],
+    title: str,
+    path: Path,
+    *,
+    coherence: Coherence | None = None,
+) -> None:
+    """Profiles (with per-segment IRI) and their displacement PSDs against ISO 8608
+    classes; for a two-track road, both paths and their coherence.
 
     Args:
-        profile: constant-spacing profile, m.
-        roughness: its IRI.
+        profiles: path name (``road``; ``left``, ``right``) -> constant-spacing profile, m.
+        roughness: path name -> its IRI.
         title: figure title.
         path: PNG to write.
+        coherence: the two paths' coherence, or None (one path).
     """
-    fig, (top, bottom) = plt.subplots(2, 1, figsize=(9, 8), constrained_layout=True)
-    x = profile.distance_m - profile.distance_m[0]
-    top.plot(x, 1000 * (profile.elevation_m - profile.elevation_m[0]), lw=0.7, color="k")
+    rows = 3 if coherence is not None else 2
+    fig, axes = plt.subplots(rows, 1, figsize=(9, 4 * rows), constrained_layout=True)
+    top, bottom = axes[0], axes[1]
+    colours = {"road": "k", "left": "tab:blue", "right": "tab:orange"}
+    for name, profile in profiles.items():
+        x = profile.distance_m - profile.distance_m[0]
+        label = f"{name}: IRI {roughness[name].iri_m_per_km:.2f} m/km"
+        top.plot(x, 1000 * (profile.elevation_m - profile.elevation_m[0]), lw=0.7,
+                 color=colours.get(name, "k"), label=label)  # fmt: skip
     top.set_xlabel("distance (m)")
     top.set_ylabel("elevation (mm)")
+    only = next(iter(roughness.values()))
     top.set_title(
-        f"{title}: IRI {roughness.iri_m_per_km:.2f} m/km ({roughness.iri_in_per_mi:.0f} in/mi)"
+        f"{title}: IRI {only.iri_m_per_km:.2f} m/km ({only.iri_in_per_mi:.0f} in/mi)"
+        if len(profiles) == 1
+        else f"{title}: two wheel paths"
     )
-    if roughness.segments:
+    if len(profiles) > 1:
+        top.legend(loc="upper left")
+    elif only.segments:
         seg_ax = top.twinx()
-        for s in roughness.segments:
+        for s in only.segments:
             seg_ax.hlines(s.iri_m_per_km, s.start_m, s.end_m, color="tab:red", lw=2)
         seg_ax.set_ylabel("segment IRI (m/km)", color="tab:red")
         seg_ax.set_ylim(bottom=0)
 
-    n, gd = iso8608.estimate_psd(profile)
-    shown = (gd > 0) & (n >= iso8608.BAND[0] / 2) & (n <= iso8608.BAND[1])
-    bottom.loglog(n[shown], gd[shown], color="k", lw=1, label="profile (Welch)")
+    lows, highs = [], []
+    for name, profile in profiles.items():
+        n, gd = iso8608.estimate_psd(profile)
+        shown = (gd > 0) & (n >= iso8608.BAND[0] / 2) & (n <= iso8608.BAND[1])
+        label = "profile (Welch)" if len(profiles) == 1 else f"{name} (Welch)"
+        bottom.loglog(n[shown], gd[shown], color=colours.get(name, "k"), lw=1, label=label)
+        lows.append(float(np.min(gd[shown])))
+        highs.append(float(np.max(gd[shown])))
     grid = np.geomspace(iso8608.BAND[0], iso8608.BAND[1], 50)
     for name in iso8608.CLASS_CENTRES:
         low, high = iso8608.class_bounds(name)
@@ -85,13 +111,24 @@ def road_figure(profile: Profile, roughness: IriResult, title: str, path: Path) 
         )
     bottom.loglog(grid, iso8608.psd(grid, iso8608.class_bounds("A")[0]), color="0.75", lw=0.8)
     bottom.set_xlim(iso8608.BAND[0] / 2, iso8608.BAND[1] * 1.6)
-    lo = min(float(np.min(gd[shown])), float(iso8608.psd(grid[-1], iso8608.class_bounds("A")[0])))
-    hi = max(float(np.max(gd[shown])), float(iso8608.psd(grid[0], iso8608.CLASS_CENTRES["C"])))
+    lo = min(min(lows), float(iso8608.psd(grid[-1], iso8608.class_bounds("A")[0])))
+    hi = max(max(highs), float(iso8608.psd(grid[0], iso8608.CLASS_CENTRES["C"])))
     bottom.set_ylim(lo / 3, hi * 3)
     bottom.set_xlabel("spatial frequency n (cycle/m)")
     bottom.set_ylabel("Gd(n) (m³)")
     bottom.set_title("displacement PSD against ISO 8608 class boundaries")
     bottom.legend(loc="lower left")
+    if coherence is not None:
+        ax = axes[2]
+        ax.semilogx(coherence.n, coherence.estimate, color="k", lw=0.8, label="estimated (Welch)")
+        if coherence.model is not None:
+            ax.semilogx(coherence.n, coherence.model, color="tab:red", lw=1.5, label="model")
+        ax.set_ylim(0, 1.05)
+        ax.set_xlim(iso8608.BAND[0], iso8608.BAND[1])
+        ax.set_xlabel("spatial frequency n (cycle/m)")
+        ax.set_ylabel("coherence γ² (-)")
+        ax.set_title("left/right coherence")
+        ax.legend(loc="upper right")
     save_figure(fig, path)
 
 

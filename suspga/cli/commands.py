@@ -32,6 +32,7 @@ from suspga.optim.problem import CachedObjective, DesignSpace
 from suspga.roads import files as road_files
 from suspga.roads import iri
 from suspga.roads.profile import Profile, as_profile
+from suspga.roads.two_track import TRACKS, TwoTrackRoad, coherence
 from suspga.sim.evaluation import Evaluator
 from suspga.sim.model import check_model
 from suspga.study import run_pareto_study, run_study
@@ -101,33 +102,74 @@ def cmd_road(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
     if args.plot is not None:
         _check_output(args.plot, "--plot")
     scen = config.load(args.scenario)
-    profile = iri.resample(as_profile(scen.road))
-    result = _roughness(profile, scen.source, 100.0)
-    elevation = profile.elevation_m - np.mean(profile.elevation_m)
+    road = scen.road
+    paths = (
+        {side: road.track(side) for side in TRACKS}
+        if isinstance(road, TwoTrackRoad)
+        else {"road": road}
+    )
+    spacing = road.sampling_m if len(paths) > 1 else None  # both paths on one grid
+    profiles = {
+        name: iri.resample(as_profile(r, spacing_m=spacing), spacing) for name, r in paths.items()
+    }
+    results = {name: _roughness(p, scen.source, 100.0) for name, p in profiles.items()}
+
+    def describe(profile: Profile, result: iri.IriResult) -> dict:
+        elevation = profile.elevation_m - np.mean(profile.elevation_m)
+        return {
+            "length_m": profile.length_m,
+            "spacing_m": profile.spacing_m,
+            "samples": len(profile.distance_m),
+            "rms_elevation_m": float(np.sqrt(np.mean(elevation**2))),
+            **_iri_payload(result),
+        }
+
+    first = next(iter(paths))
     info = {
         "scenario": scen.name,
-        "source": getattr(scen.road, "source", "")
-        or f"sine, wavelength {scen.road.wavelength_m:g} m",
-        "length_m": profile.length_m,
-        "spacing_m": profile.spacing_m,
-        "samples": len(profile.distance_m),
-        "rms_elevation_m": float(np.sqrt(np.mean(elevation**2))),
+        "source": getattr(road, "source", "") or f"sine, wavelength {road.wavelength_m:g} m",
+        **describe(profiles[first], results[first]),
         "speed_mps": scen.speed_mps,
         "duration_s": (scen.nstep - 1) * scen.simulation.timestep_s,
-        **_iri_payload(result),
     }
+    coh = None
+    if len(paths) > 1:
+        info["tracks"] = {name: describe(profiles[name], results[name]) for name in paths}
+        coh = coherence(road, profiles["left"], profiles["right"])
+        info["coherence"] = {
+            "model": road.coherence,
+            "track_width_m": road.track_width_m,
+            "bands_cycle_per_m": coh.bands.tolist(),
+            "estimated": coh.band_estimate.tolist(),
+            "modelled": None if coh.band_model is None else coh.band_model.tolist(),
+        }
     if args.plot is not None:
-        report.road_figure(profile, result, scen.name, args.plot)
+        report.road_figure(profiles, results, scen.name, args.plot, coherence=coh)
 
     def table(out: IO[str]) -> None:
         out.write(f"scenario   {scen.name}  ({scen.source})\n")
         out.write(f"road       {info['source']}\n")
-        out.write(
-            f"length     {info['length_m']:.2f} m, {info['samples']} samples at "
-            f"{info['spacing_m']:.4g} m\n"
-        )
-        out.write(f"rms elev.  {1000 * info['rms_elevation_m']:.2f} mm\n")
-        out.write(f"IRI        {result.iri_m_per_km:.3f} m/km ({result.iri_in_per_mi:.1f} in/mi)\n")
+        if len(paths) == 1:
+            out.write(
+                f"length     {info['length_m']:.2f} m, {info['samples']} samples at "
+                f"{info['spacing_m']:.4g} m\n"
+            )
+            out.write(f"rms elev.  {1000 * info['rms_elevation_m']:.2f} mm\n")
+            out.write(
+                f"IRI        {info['iri_m_per_km']:.3f} m/km ({info['iri_in_per_mi']:.1f} in/mi)\n"
+            )
+        for name, d in info.get("tracks", {}).items():
+            out.write(
+                f"{name:<10} {d['length_m']:.2f} m, {d['samples']} samples at "
+                f"{d['spacing_m']:.4g} m, rms {1000 * d['rms_elevation_m']:.2f} mm, "
+                f"IRI {d['iri_m_per_km']:.3f} m/km\n"
+            )
+        if coh is not None:
+            out.write(f"coherence  left/right, {road.coherence} model\n")
+            out.write(f"{'band (cycle/m)':>18} {'estimated':>10} {'model':>8}\n")
+            for k, (lo, hi) in enumerate(coh.bands):
+                model = "-" if coh.band_model is None else f"{coh.band_model[k]:.3f}"
+                out.write(f"{lo:8.2f} - {hi:<7.2f} {coh.band_estimate[k]:10.3f} {model:>8}\n")
         out.write(f"run        {_drives(scen)}\n")
         if args.plot is not None:
             out.write(f"figure     {args.plot}\n")

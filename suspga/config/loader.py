@@ -50,6 +50,7 @@ from suspga.roads import files as road_files
 from suspga.roads import iso8608
 from suspga.roads.events import SHAPES, Event, EventRoad
 from suspga.roads.profile import UNITS_TO_M, ProfileRoad, Road, SineRoad
+from suspga.roads.two_track import TRACKS, FlatRoad, TwoTrackRoad
 from suspga.vehicles import DEFAULT_KIND, KINDS
 from suspga.vehicles.base import Kind, Parameter
 from suspga.vehicles.components import Fitted, compose, corner_values, parameter_names
@@ -164,7 +165,7 @@ def from_mapping(data: Any, *, file: str = "<memory>", base_dir: Path = Path()) 
     base = dict(kind.defaults)
     for key, p in by_key.items():
         if veh.has(key):
-            base[p.name] = _physical(veh, key, veh.number(key, positive=not p.signed), p)
+            base[p.name] = _parameter_value(veh, key, veh.raw(key), p)
     chosen, component_values = read_corners(veh, kind.corners, base_dir)
     base.update(component_values)
     kind = compose(kind, chosen)
@@ -187,7 +188,7 @@ def from_mapping(data: Any, *, file: str = "<memory>", base_dir: Path = Path()) 
     road = _road(top.raw("road"), file, base_dir) if top.has("road") else None
     if road is None:
         raise top.error("road", "missing")
-    road_keys = Reader(top.raw("road"), file, "road", SINE_KEYS | FILE_KEYS | ISO_KEYS | EVENT_KEYS)
+    road_keys = Reader(top.raw("road"), file, "road", ROAD_KEYS)
     envelope = road_keys.number("envelope", 0.0, minimum=0.0)
     if envelope > MAX_ENVELOPE_M:
         raise road_keys.error(
@@ -259,9 +260,15 @@ FILE_KEYS = {
     "distance_units",
     "elevation_units",
     "envelope",
+    "right_channel",
 }
-ISO_KEYS = {"kind", "class", "gd_n0", "length", "spacing", "seed", "band", "waviness", "envelope"}
+ISO_KEYS = {
+    "kind", "class", "gd_n0", "length", "spacing", "seed", "band", "waviness", "envelope",
+    "tracks",
+}  # fmt: skip
 EVENT_KEYS = {"kind", "length", "background", "events", "envelope"}
+TWO_TRACK_KEYS = {"kind", "left", "right", "envelope"}
+TRACK_KEYS = {"width", "coherence"}
 ALL_EVENT_KEYS = {"length", "depth", "height", "ramp"}
 MAX_ENVELOPE_M = 1.0  # a tyre's contact length is 0.1-0.3 m
 MAX_ROAD_SAMPLES = 20_000_000
@@ -318,6 +325,19 @@ def _complete_components(veh: Reader, kind: Kind, base: dict[str, float], genes:
             raise veh.error(f"{corner.prefix}{section}.{field}", f"missing (or make {key} a gene)")
 
 
+def _parameter_value(r: Reader, key: str, raw: Any, parameter: Parameter) -> float:
+    """A parameter's value from the YAML: a number of its sign (positive; at least 0
+    when it may be absent, any sign when signed), within physical limits."""
+    value = number(
+        raw,
+        r,
+        key,
+        positive=not (parameter.signed or parameter.may_be_zero),
+        minimum=0.0 if parameter.may_be_zero and not parameter.signed else None,
+    )
+    return _physical(r, key, value, parameter)
+
+
 def _physical(r: Reader, key: str, value: float, parameter: Parameter) -> float:
     limit = PHYSICAL_LIMITS[parameter.unit]
     if abs(value) > limit:
@@ -346,13 +366,19 @@ def _read_mjcf(path: Path, veh: Reader) -> tuple[str, Kind]:
     return text, KINDS[name]
 
 
-def _road(data: Any, file: str, base_dir: Path) -> Road:
-    head = Reader(data, file, "road", SINE_KEYS | FILE_KEYS | ISO_KEYS | EVENT_KEYS)
-    kind = head.choice("kind", ("sine", "file", "iso8608", "event"))
+ROAD_KEYS = SINE_KEYS | FILE_KEYS | ISO_KEYS | EVENT_KEYS | TWO_TRACK_KEYS
+
+
+def _road(data: Any, file: str, base_dir: Path, key: str = "road") -> Road:
+    head = Reader(data, file, key, ROAD_KEYS)
+    kinds = ("sine", "file", "iso8608", "event")
+    kind = head.choice("kind", (*kinds, "two_track") if key == "road" else kinds)
+    if kind == "two_track":
+        return _two_track_road(Reader(data, file, key, TWO_TRACK_KEYS), base_dir)
     if kind == "event":
-        return _event_road(Reader(data, file, "road", EVENT_KEYS))
+        return _event_road(Reader(data, file, key, EVENT_KEYS))
     if kind == "sine":
-        r = Reader(data, file, "road", SINE_KEYS)
+        r = Reader(data, file, key, SINE_KEYS)
         return SineRoad(
             wavelength_m=r.number("wavelength", positive=True),
             amplitude_m=r.number("amplitude", minimum=0.0),
@@ -360,8 +386,9 @@ def _road(data: Any, file: str, base_dir: Path) -> Road:
             start=r.choice("start", ("sin", "one_minus_cos"), "sin"),
         )
     if kind == "iso8608":
-        return _iso_road(Reader(data, file, "road", ISO_KEYS))
-    r = Reader(data, file, "road", FILE_KEYS)
+        keys = ISO_KEYS if key == "road" else ISO_KEYS - {"tracks"}
+        return _iso_road(Reader(data, file, key, keys))
+    r = Reader(data, file, key, FILE_KEYS if key == "road" else FILE_KEYS - {"right_channel"})
     units = tuple(UNITS_TO_M)
     both = r.choice("units", units, "m") if r.has("units") else None
     try:
@@ -370,19 +397,52 @@ def _road(data: Any, file: str, base_dir: Path) -> Road:
         raise r.error("path", f"cannot resolve the road path ({exc})") from None
     if not road_path.exists():
         raise r.error("path", f"no road file at {road_path}")
-    channel = r.number("channel", 1.0, minimum=1.0)
-    if channel != int(channel):
-        raise r.error("channel", f"must be a whole number, got {channel:g}")
-    profile = road_files.read_road_file(
-        road_path,
-        fmt=r.choice("format", road_files.FORMATS, "auto"),
-        distance_units=r.choice("distance_units", units, both) if r.has("distance_units") else both,
-        elevation_units=(
-            r.choice("elevation_units", units, both) if r.has("elevation_units") else both
-        ),
-        channel=int(channel),
+
+    def read(channel_key: str) -> ProfileRoad:
+        channel = r.number(channel_key, 1.0, minimum=1.0)
+        if channel != int(channel):
+            raise r.error(channel_key, f"must be a whole number, got {channel:g}")
+        profile = road_files.read_road_file(
+            road_path,
+            fmt=r.choice("format", road_files.FORMATS, "auto"),
+            distance_units=(
+                r.choice("distance_units", units, both) if r.has("distance_units") else both
+            ),
+            elevation_units=(
+                r.choice("elevation_units", units, both) if r.has("elevation_units") else both
+            ),
+            channel=int(channel),
+        )
+        return ProfileRoad(profile=profile, source=f"{road_path} channel {int(channel)}")
+
+    if not r.has("right_channel"):
+        return read("channel")
+    left, right = read("channel"), read("right_channel")
+    return TwoTrackRoad(left, right, None, "measured", f"{road_path} (both wheel paths)")
+
+
+def _two_track_road(r: Reader, base_dir: Path) -> TwoTrackRoad:
+    """Any two roads, one per wheel path (``road.left``, ``road.right``); ``flat`` for
+    a level path as long as the other."""
+    raw = {side: r.raw(side) for side in TRACKS}
+    roads: dict[str, Road] = {}
+    for side in TRACKS:
+        if raw[side] != "flat":
+            if not isinstance(raw[side], dict):
+                raise r.error(side, "must be a road mapping (with its kind) or flat")
+            if "envelope" in raw[side]:
+                raise r.error(f"{side}.envelope", "give envelope once, on road, for both paths")
+            roads[side] = _road(raw[side], r.file, base_dir, key=r.sub(side))
+    if not roads:
+        raise r.error("left", "one path at least must be a road, not flat")
+    for side in TRACKS:
+        if side not in roads:
+            roads[side] = FlatRoad(next(iter(roads.values())).length_m)
+    names = " | ".join(
+        f"{side}: {getattr(roads[side], 'source', '') or type(roads[side]).__name__}"
+        for side in TRACKS
     )
-    return ProfileRoad(profile=profile, source=str(road_path))
+    return TwoTrackRoad(roads["left"], roads["right"], None, "measured", names)
 
 
 EVENT_FIELDS = {
@@ -467,16 +527,30 @@ def _iso_road(r: Reader) -> ProfileRoad:
         if band[0] >= band[1]:
             raise r.error("band", f"inverted band [{band[0]:g}, {band[1]:g}]")
     waviness = r.number("waviness", 2.0, positive=True)
-    profile = iso8608.synthesize(
-        gd_n0=gd_n0,
-        length_m=length,
-        spacing_m=spacing,
-        rng=np.random.default_rng(int(seed)),
-        band=band,
-        waviness=waviness,
-    )
     source = f"ISO 8608 Gd(n0)={gd_n0:.4g} m^3 (class {iso8608.class_of(gd_n0)}), seed {int(seed)}"
-    return ProfileRoad(profile=profile, source=source)
+    settings = {
+        "gd_n0": gd_n0,
+        "length_m": length,
+        "spacing_m": spacing,
+        "rng": np.random.default_rng(int(seed)),
+        "band": band,
+        "waviness": waviness,
+    }
+    if not r.has("tracks"):
+        return ProfileRoad(profile=iso8608.synthesize(**settings), source=source)
+    t = Reader(r.raw("tracks"), r.file, r.sub("tracks"), TRACK_KEYS)
+    width = t.number("width", positive=True)
+    if width > 5.0:
+        raise t.error("width", f"{width:g} m is no track width (at most 5 m)")
+    coherence = t.choice("coherence", iso8608.COHERENCE_MODELS, "isotropic")
+    left, right = iso8608.synthesize_pair(**settings, track_width_m=width, coherence=coherence)
+    return TwoTrackRoad(
+        ProfileRoad(left, f"{source}, left path"),
+        ProfileRoad(right, f"{source}, right path"),
+        width,
+        coherence,
+        f"{source}, two paths {width:g} m apart ({coherence} coherence)",
+    )
 
 
 def _design(data: Any, file: str, kind: Kind) -> tuple[Gene, ...]:
@@ -487,13 +561,11 @@ def _design(data: Any, file: str, kind: Kind) -> tuple[Gene, ...]:
         if isinstance(value, list):
             if len(value) != 2:
                 raise r.error(name, f"bounds must be [min, max], got {len(value)} values")
-            low, high = (
-                _physical(r, name, number(v, r, name, positive=not p.signed), p) for v in value
-            )
+            low, high = (_parameter_value(r, name, v, p) for v in value)
             if low > high:
                 raise r.error(name, f"inverted bounds [{low:g}, {high:g}]")
         else:
-            low = high = _physical(r, name, number(value, r, name, positive=not p.signed), p)
+            low = high = _parameter_value(r, name, value, p)
         genes.append(Gene(name, low, high))
     return tuple(genes)
 

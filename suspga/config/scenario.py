@@ -17,6 +17,7 @@ from suspga.optim.ga import GAParams
 from suspga.optim.pareto import ParetoSpec
 from suspga.ride.objectives import ObjectiveSpec
 from suspga.roads.profile import Road, RoadInput, road_input, samples_within, steps_for
+from suspga.roads.two_track import track_of
 from suspga.vehicles import KINDS
 from suspga.vehicles.base import Kind
 from suspga.vehicles.components import CornerSpec, compose
@@ -170,10 +171,12 @@ class Scenario:
         values.update(design or {})
         return values
 
-    def road_input(self, delay_m: float = 0.0) -> RoadInput:
-        """The road on the simulation's time grid, for a wheel ``delay_m`` behind the front."""
+    def road_input(self, delay_m: float = 0.0, track: str | None = None) -> RoadInput:
+        """The road on the simulation's time grid, for a wheel ``delay_m`` behind the
+        front on wheel path ``track`` (``left``/``right``; None: the centreline, the
+        mean of a two-track road's paths; a one-track road is both paths)."""
         return road_input(
-            self.road,
+            track_of(self.road, track),
             speed_mps=self.speed_mps,
             timestep_s=self.simulation.timestep_s,
             nstep=self.nstep,

@@ -386,7 +386,8 @@ class RunLog:
             params: the design's full parameters.
         """
         rig = self.scenario.kind.rig(responses, index, params, road.distance_m)
-        for topic, log_time, message in scene.frames(rig, road, self.start_ns):
+        tracks = {name: self.scenario.road_input(track=name) for name in rig.tracks}
+        for topic, log_time, message in scene.frames(rig, road, self.start_ns, tracks):
             self._replay[topic].log(message, log_time=log_time)
         self._writer.flush()
 

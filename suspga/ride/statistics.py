@@ -53,14 +53,23 @@ def vertical_comfort(
     return wk_rms, vdv, crest
 
 
+PARAMETER_METRICS = ("_freq_hz", "_per_g")  # name endings of metrics of the parameters alone
+
+
+def from_parameters(name: str) -> bool:
+    """Whether a metric comes from the design's parameters alone (natural frequencies,
+    a roll gradient), not from its simulated run."""
+    return name.endswith(PARAMETER_METRICS)
+
+
 def blank_failed(
     metrics: dict[str, np.ndarray], failure: Sequence[str | None]
 ) -> dict[str, np.ndarray]:
     """NaN for the failed designs' simulated metrics, in place; returns ``metrics``.
-    Frequencies (names ending ``_freq_hz``) come from the parameters and are kept."""
+    Those of the parameters alone (:func:`from_parameters`) are kept."""
     failed = np.array([f is not None for f in failure])
     if failed.any():
         for name, values in metrics.items():
-            if not name.endswith("_freq_hz"):
+            if not from_parameters(name):
                 values[failed] = np.nan
     return metrics

@@ -2,7 +2,9 @@
 
 Two formats:
 
-- two-column text or CSV: distance and elevation, one sample per line. The
+- column text or CSV: distance and elevation, one sample per line (a profiler's
+  file with both wheel paths: distance, left, right; ``channel`` picks the
+  elevation column, counted from 1 after the distance). The
   delimiter (comma, semicolon, tab or spaces) is detected; header lines before
   the first numeric row and lines starting with ``#`` are skipped.
 - UMTRI's ERD text format: line 1 ``ERDFILEV2.00``; line 2 numbers whose first
@@ -58,7 +60,8 @@ def read_road_file(
         distance_units: units of distance (``m``, ``mm``, ``ft``, ``in``); default
             metres, or the ERD file's ``XUNITS``.
         elevation_units: units of elevation; default metres, or the ERD channel's unit.
-        channel: ERD channel to use, counted from 1.
+        channel: ERD channel, or elevation column of a text file, to use, counted
+            from 1 (a text file's first elevation column is its second column).
 
     Returns:
         The profile in metres.
@@ -66,7 +69,9 @@ def read_road_file(
     text = _read_text(path)
     if fmt == "erd" or (fmt == "auto" and text.lstrip().startswith(ERD_MAGIC)):
         return _parse_erd(text, str(path), distance_units, elevation_units, channel)
-    return _parse_columns(text, str(path), distance_units or "m", elevation_units or "m")
+    return _parse_columns(
+        text, str(path), distance_units or "m", elevation_units or "m", channel=channel
+    )
 
 
 def read_profile(path: Path, *, distance_units: str = "m", elevation_units: str = "m") -> Profile:
@@ -107,7 +112,9 @@ def _read_text(path: Path) -> str:
         raise InputError("not UTF-8 text", file=name) from None
 
 
-def _parse_columns(text: str, name: str, distance_units: str, elevation_units: str) -> Profile:
+def _parse_columns(
+    text: str, name: str, distance_units: str, elevation_units: str, *, channel: int = 1
+) -> Profile:
     rows: list[tuple[float, float]] = []
     for lineno, line in enumerate(text.splitlines(), start=1):
         stripped = line.strip()
@@ -121,11 +128,14 @@ def _parse_columns(text: str, name: str, distance_units: str, elevation_units: s
             raise InputError(
                 f"non-numeric value in {stripped[:40]!r}", file=name, key=f"line {lineno}"
             )
-        if len(values) < 2:
-            raise InputError(
-                "expected two columns (distance, elevation)", file=name, key=f"line {lineno}"
+        if len(values) < 1 + channel:
+            wanted = (
+                "two columns (distance, elevation)"
+                if channel == 1
+                else (f"{1 + channel} columns (distance and {channel} elevations)")
             )
-        dist, elev = values[0], values[1]
+            raise InputError(f"expected {wanted}", file=name, key=f"line {lineno}")
+        dist, elev = values[0], values[channel]
         if not (math.isfinite(dist) and math.isfinite(elev)):
             raise InputError("non-finite value (NaN or inf)", file=name, key=f"line {lineno}")
         elev_m = elev * UNITS_TO_M[elevation_units]

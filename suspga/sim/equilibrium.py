@@ -35,8 +35,10 @@ def static_equilibrium(
     *,
     tol: float = 1e-12,
     max_iter: int = 20,
+    ctrl: np.ndarray | None = None,
 ) -> Equilibrium:
-    """Solves qacc(q) = 0 at zero velocity and zero control by Newton's method.
+    """Solves qacc(q) = 0 at zero velocity and zero control (or ``ctrl``) by Newton's
+    method.
 
     The Jacobian d(qacc)/dq comes from central differences of ``mj_forward``; for a
     linear model one iteration is exact, and a nonlinear MJCF (bump stops,
@@ -48,13 +50,15 @@ def static_equilibrium(
             new ``MjData`` costs more than the solve: reuse one); ``None`` makes one.
         tol: stop when max |qacc| (m/s^2) falls below this.
         max_iter: Newton iterations at most.
+        ctrl: (nu,) controls held, or None (zero: the flat road at the datum); a
+            tyre's kt*h raises the road under it by h.
 
     Returns:
         The equilibrium.
     """
     data = mujoco.MjData(model) if data is None else data
     mujoco.mj_resetData(model, data)
-    data.ctrl[:] = 0.0
+    data.ctrl[:] = 0.0 if ctrl is None else ctrl
     q = model.qpos0.copy()
     eps = 1e-6
 

@@ -46,8 +46,9 @@ class BatchSimulator:
         kind: its vehicle kind (the scenario's).
         road: the road input on the simulation's time grid; its timestep must be
             ``model.opt.timestep``.
-        road_behind: distance behind the front wheel (m) -> that wheel's road input;
-            needed by kinds whose rear wheels follow the front (the half car).
+        road_behind: (distance behind the front wheel (m), wheel path or None) -> that
+            wheel's road input (``Scenario.road_input``); needed by kinds whose rear
+            wheels follow the front (the half car) or whose wheels run on two paths.
         nthread: rollout threads; ``None`` means all cores.
         max_batch_bytes: memory budget of one chunk's recorded trajectories, bytes.
         packer: copies -> a packed model of that many copies of the vehicle as
@@ -69,7 +70,7 @@ class BatchSimulator:
         kind: Kind,
         road: RoadInput,
         *,
-        road_behind: Callable[[float], RoadInput] | None = None,
+        road_behind: Callable[[float, str | None], RoadInput] | None = None,
         nthread: int | None = None,
         max_batch_bytes: int = DEFAULT_MAX_BATCH_BYTES,
         packer: Callable[[int], mujoco.MjModel] | None = None,
@@ -82,7 +83,7 @@ class BatchSimulator:
         self.road = road
         self.kind = kind
         self._road_behind = road_behind
-        self._delayed: dict[float, RoadInput] = {0.0: road}
+        self._delayed: dict[tuple[float, str | None], RoadInput] = {(0.0, None): road}
         self.nthread = nthread or default_threads()
         self.nstate = mujoco.mj_stateSize(model, FULLPHYSICS)
         # one step beyond the road: its sensors close the last step's velocity change
@@ -349,7 +350,7 @@ class BatchSimulator:
             )
             column = np.empty((len(per_design), self.nrecord))
             for i, (kt, ct, behind) in enumerate(per_design):
-                road = self._road_at(behind)
+                road = self._road_at(behind, tyre.track)
                 column[i, :-1] = kt * road.elevation_m + ct * road.velocity_mps
             column[:, -1] = column[:, -2]
             columns.append(column)
@@ -361,12 +362,16 @@ class BatchSimulator:
             ctrl[:, :, a] = column
         return ctrl
 
-    def _road_at(self, behind_m: float) -> RoadInput:
-        if behind_m not in self._delayed:
+    def _road_at(self, behind_m: float, track: str | None) -> RoadInput:
+        key = (behind_m, track)
+        if key not in self._delayed:
             if self._road_behind is None:
-                raise ValueError("this vehicle has a rear wheel: give the simulator road_behind")
-            self._delayed[behind_m] = self._road_behind(behind_m)
-        return self._delayed[behind_m]
+                raise ValueError(
+                    "this vehicle has a rear wheel or two wheel paths: give the simulator "
+                    "road_behind"
+                )
+            self._delayed[key] = self._road_behind(behind_m, track)
+        return self._delayed[key]
 
 
 def _failure(state: np.ndarray, sensordata: np.ndarray, expected_time: np.ndarray) -> str | None:

@@ -16,7 +16,7 @@ import importlib
 from suspga.vehicles import components
 from suspga.vehicles.base import Kind, Parameter
 
-MODULES = ("quarter_car", "half_car", "quarter_car_seat")  # the registering line
+MODULES = ("quarter_car", "half_car", "quarter_car_seat", "full_car")  # the registering line
 
 KINDS: dict[str, Kind] = {
     kind.name: kind

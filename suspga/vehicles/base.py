@@ -42,10 +42,14 @@ class Parameter:
         field: finds the value's cell in a compiled model by element name; None for
             a component parameter (``vehicles.components``), which its corner's
             writer turns into several cells.
-        sign: the cell holds ``sign * value`` (a tyre's bias parameters are negated).
+        sign: the cell holds ``sign * value`` (a tyre's bias parameters are negated,
+            a full car's wheel sits at half the track width).
+        also: further cells the value is written to, (field, their ``sign``) each: a
+            per-axle parameter sets its left and right wheels alike.
         structural: changing it changes derived model constants (masses, inertias,
             positions): the simulator recomputes them after writing it.
         signed: may be zero or negative (a position); other parameters must be positive.
+        may_be_zero: may be zero (an anti-roll bar not fitted), never negative.
     """
 
     name: str
@@ -56,18 +60,22 @@ class Parameter:
     sign: float = 1.0
     structural: bool = False
     signed: bool = False
+    may_be_zero: bool = False
+    also: tuple[tuple[Field, float], ...] = ()
 
     def read(self, model: Model, prefix: str = "") -> float:
+        """Its value in a compiled model (from its first cell)."""
         if self.field is None:
             raise ValueError(f"{self.name} is a component parameter: no one model cell holds it")
         array, index = self.field(model, prefix)
-        return float(self.sign * array[index])
+        return float(array[index] / self.sign)
 
     def write(self, model: Model, value: float, prefix: str = "") -> None:
         if self.field is None:
             return  # written by its corner (``components.write``)
-        array, index = self.field(model, prefix)
-        array[index] = self.sign * value
+        for field, sign in ((self.field, self.sign), *self.also):
+            array, index = field(model, prefix)
+            array[index] = sign * value
 
 
 def joint_stiffness(joint: str) -> Field:
@@ -83,6 +91,10 @@ def actuator_bias(actuator: str, column: int) -> Field:
         model.actuator_biasprm[model.actuator(prefix + actuator).id],
         column,
     )
+
+
+def tendon_stiffness(tendon: str) -> Field:
+    return lambda model, prefix: (model.tendon_stiffness, model.tendon(prefix + tendon).id)
 
 
 def body_mass(body: str) -> Field:
@@ -115,12 +127,15 @@ class Tyre:
         kt: name of its stiffness parameter (N/m).
         ct: name of its damping parameter (N.s/m).
         behind: design parameters -> how far it runs behind the front wheel, m.
+        track: the wheel path it runs on (``left``, ``right``) of a two-track road;
+            None: the centreline.
     """
 
     actuator: str
     kt: str
     ct: str
     behind: Callable[[Mapping[str, float]], float] = lambda p: 0.0
+    track: str | None = None
 
 
 @dataclass(frozen=True)
@@ -267,6 +282,8 @@ class Box:
         z: (nstep,) its frame's height above the road datum, m.
         pitch: (nstep,) rotation about y, rad (positive: nose down).
         rgb: colour.
+        roll: (nstep,) rotation about x after the pitch, rad (positive: left side
+            up), or None (none).
     """
 
     frame: str
@@ -276,6 +293,7 @@ class Box:
     z: np.ndarray
     pitch: np.ndarray
     rgb: tuple[float, float, float] = (0.55, 0.6, 0.7)
+    roll: np.ndarray | None = None
 
 
 @dataclass(frozen=True)
@@ -287,24 +305,31 @@ class Spring:
         low: (nstep,) lower end's height, m.
         high: (nstep,) upper end's height, m.
         engaged: (nstep,) whether a stop beside it is engaged (drawn red), or None.
+        y: its lateral position, m (left: positive).
     """
 
     x: np.ndarray
     low: np.ndarray
     high: np.ndarray
     engaged: np.ndarray | None = None
+    y: float = 0.0
 
 
 @dataclass(frozen=True)
 class Rig:
     """How one design's replay is drawn: boxes, wheels (frame, x (nstep,), centre
     height (nstep,)) and springs, all in the world frame; ``airborne``: wheel frame ->
-    (nstep,) whether its tyre is off the road (the gap is drawn red)."""
+    (nstep,) whether its tyre is off the road (the gap is drawn red); ``wheel_y``:
+    wheel frame -> its lateral position (m, left positive; absent: 0); ``tracks``:
+    wheel path (``left``, ``right``) -> the lateral position of its road line (m;
+    empty: one road line, the centreline, at 0)."""
 
     boxes: tuple[Box, ...]
     wheels: tuple[tuple[str, np.ndarray, np.ndarray], ...]
     springs: tuple[Spring, ...]
     airborne: Mapping[str, np.ndarray] = dataclasses.field(default_factory=dict)
+    wheel_y: Mapping[str, float] = dataclasses.field(default_factory=dict)
+    tracks: Mapping[str, float] = dataclasses.field(default_factory=dict)
 
 
 WHEEL_RADIUS_M = 0.3  # as in the shipped MJCFs and as drawn

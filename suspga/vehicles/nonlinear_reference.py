@@ -22,6 +22,7 @@ velocities, the stop edges, the tyre's touchdown and lift-off, and the road's ow
 from __future__ import annotations
 
 import bisect
+import re
 from collections.abc import Mapping
 from typing import Any
 
@@ -204,6 +205,7 @@ def quarter_car(
     )
 
 
+_CORNER_PREFIX = re.compile(r"^(front|rear)_((left|right)_)?")  # a corner's metric names
 TIME_METRICS = ("airborne_time_s", "longest_airborne_s", "bump_stop_time_s", "rebound_stop_time_s")
 TOLERANCE = 0.005  # 0.5 %
 
@@ -223,7 +225,7 @@ def agreement(
         s = simulated[name]
         if name.endswith("_jerk"):
             continue
-        base = name.removeprefix("front_").removeprefix("rear_")
+        base = _CORNER_PREFIX.sub("", name)
         if base in TIME_METRICS:
             out[name] = abs(s - r) / (4 * dt)
         elif base == "min_tire_load_ratio":
@@ -238,8 +240,8 @@ def agreement(
 
 
 def scenario_metrics(scen: Any, design: Mapping[str, float]) -> dict[str, float]:
-    """The reference's metrics of one design of a one-speed quarter-car or half-car
-    scenario (``config.Scenario.at_speed``), name -> value.
+    """The reference's metrics of one design of a one-speed quarter-car, half-car or
+    full-car scenario (``config.Scenario.at_speed``), name -> value.
 
     Raises:
         ValueError: the scenario's tyres envelop the road (the reference is a point
@@ -250,7 +252,9 @@ def scenario_metrics(scen: Any, design: Mapping[str, float]) -> dict[str, float]
     p = scen.parameters(design)
     chosen = dict(scen.kind.components)
     t = scen.road_input().time_s
-    if scen.kind.name == "half_car":
+    if scen.kind.name == "full_car":
+        responses = full_car(p, chosen, scen.road, scen.speed_mps, t)
+    elif scen.kind.name == "half_car":
         responses = half_car(p, chosen, scen.road, scen.speed_mps, t)
     else:
         responses = quarter_car(p, chosen[""], scen.road, scen.speed_mps, t)
@@ -293,6 +297,60 @@ def _integrate(rhs, events, kinks_s: list[float], end: float, nx: int, time_s: n
     return y
 
 
+def _corner(
+    params: Mapping[str, float],
+    specs: Mapping[str, CornerSpec],
+    prefix: str,
+    suffix: str,
+    spring_load: float,
+) -> dict[str, Any]:
+    """One corner of a half or full car: its components' force laws and constants.
+
+    Args:
+        params: the design's parameters.
+        specs: corner prefix -> its components (absent: linear).
+        prefix: the corner's (``front_``, ``front_left_``...).
+        suffix: its axle's parameter suffix (``f``, ``r``).
+        spring_load: the static force in its spring, N.
+
+    Returns:
+        ``fitted``, ``suspension`` (extension, rate -> force on the body, N),
+        ``damper``, ``spec``, ``mus``, ``kt``, ``ct`` and ``W`` (static tyre load, N).
+    """
+    spec = specs.get(prefix, CornerSpec())
+    values = {k[len(prefix) :]: v for k, v in params.items() if k.startswith(prefix)}
+    values |= {"ks": params[f"ks_{suffix}"], "cs": params[f"cs_{suffix}"]}
+    suspension, damper = suspension_force(spec, {**values, "static_load": spring_load})
+    return {
+        "fitted": Fitted(spec, values),
+        "suspension": suspension,
+        "damper": damper,
+        "spec": spec,
+        "mus": params[f"mus_{suffix}"],
+        "kt": params[f"kt_{suffix}"],
+        "ct": params[f"ct_{suffix}"],
+        "W": spring_load + params[f"mus_{suffix}"] * GRAVITY_MPS2,
+    }
+
+
+def _corner_events(corner: Mapping[str, Any], extension, extension_rate, raw_tyre) -> list:
+    """The kinks of one corner's forces as solve_ivp event functions of (t, y): its
+    damper's breakpoint velocities, its stops' edges, its tyre's touchdown/lift-off
+    (``raw_tyre``: the unclamped tyre force)."""
+    events = []
+    curve = corner["fitted"].damper()
+    for knee in () if curve is None else curve.velocity_mps[1:-1]:
+        events.append(lambda t, y, k=knee, f=extension_rate: f(t, y) - k)
+    v = corner["fitted"].values
+    if corner["spec"].bump_stop:
+        events.append(lambda t, y, c=v["bump_stop_clearance"], f=extension: f(t, y) + c)
+    if corner["spec"].rebound_stop:
+        events.append(lambda t, y, c=v["rebound_stop_clearance"], f=extension: f(t, y) - c)
+    if corner["spec"].lift_off:
+        events.append(raw_tyre)
+    return events
+
+
 def half_car(
     params: Mapping[str, float],
     specs: Mapping[str, CornerSpec],
@@ -332,28 +390,8 @@ def half_car(
         ("front", -a, b, "f", 0.0),
         ("rear", b, a, "r", a + b),
     ):
-        prefix = f"{axle}_"
-        spec = specs.get(prefix, CornerSpec())
-        values = {k[len(prefix) :]: v for k, v in params.items() if k.startswith(prefix)}
-        values |= {"ks": params[f"ks_{suffix}"], "cs": params[f"cs_{suffix}"]}
-        fitted = Fitted(spec, values)
-        spring_load = ms * g * share / (a + b)
-        suspension, damper = suspension_force(spec, {**values, "static_load": spring_load})
-        axles.append(
-            {
-                "arm": arm,  # the body point's height change per pitch: z + arm theta
-                "fitted": fitted,
-                "suspension": suspension,
-                "damper": damper,
-                "spec": spec,
-                "d_s": fitted.static_compression(spring_load),
-                "mus": params[f"mus_{suffix}"],
-                "kt": params[f"kt_{suffix}"],
-                "ct": params[f"ct_{suffix}"],
-                "W": spring_load + params[f"mus_{suffix}"] * g,
-                "delay": delay,
-            }
-        )
+        corner = _corner(params, specs, f"{axle}_", suffix, ms * g * share / (a + b))
+        axles.append({**corner, "arm": arm, "delay": delay})
 
     delays = [ax["delay"] for ax in axles]
 
@@ -400,16 +438,8 @@ def half_car(
         def extension(t, y, arm=arm, wheel=wheel):
             return y[0] + arm * y[1] - y[wheel]
 
-        curve = ax["fitted"].damper()
-        for knee in () if curve is None else curve.velocity_mps[1:-1]:
-            events.append(lambda t, y, k=knee, f=extension_rate: f(t, y) - k)
-        v = ax["fitted"].values
-        if ax["spec"].bump_stop:
-            events.append(lambda t, y, c=v["bump_stop_clearance"], f=extension: f(t, y) + c)
-        if ax["spec"].rebound_stop:
-            events.append(lambda t, y, c=v["rebound_stop_clearance"], f=extension: f(t, y) - c)
-        if ax["spec"].lift_off:
-            events.append(lambda t, y, i=i: forces(t, y)[i][2])
+        raw_tyre = lambda t, y, i=i: forces(t, y)[i][2]  # noqa: E731
+        events += _corner_events(ax, extension, extension_rate, raw_tyre)
     end = float(time_s[-1])
     kinks = sorted(
         {
@@ -460,4 +490,153 @@ def half_car(
         static_tire_force_n=static,
         failure=(None,),
         **extra,
+    )
+
+
+def full_car(
+    params: Mapping[str, float],
+    specs: Mapping[str, CornerSpec],
+    road: Any,
+    speed_mps: float,
+    time_s: np.ndarray,
+):
+    """One nonlinear full car (small angles, as the exact linear reference) over
+    ``road`` from static equilibrium: left wheels on its left path, right wheels on its
+    right one (a one-track road: both), rear wheels a + b behind the front.
+
+    With z, theta (nose down), phi (left up) the body's heave, pitch and roll and zw
+    each wheel, a corner at (x, y) from the CG has extension e = z - x theta + y phi - zw;
+    its suspension F = S(d_s - e) - D(e') + B(e) - R(e) and its axle's anti-roll bar
+    f = -+ karb (e_left - e_right) (minus on the left) push the body up there::
+
+        ms z'' = sum(F + f) - ms g     Iy theta'' = sum(-x (F + f))   Ix phi'' = sum(y (F + f))
+        mus zw'' = T - (F + f) - mus g       T = W + kt (zg - zw) + ct (zg' - zw')
+
+    (T clamped at 0 for a lift-off tyre; W the corner's static tyre load).
+
+    Args:
+        params: the design's parameters (the full car's and its corners' components,
+            prefixed ``front_left_`` ...).
+        specs: corner prefix -> its components (absent: linear).
+        road, speed_mps, time_s: as :func:`quarter_car`.
+
+    Returns:
+        ``FullCarResponses`` at ``time_s``, with every corner's velocity, tyre load and
+        damper force.
+    """
+    from suspga.roads.two_track import track_of
+    from suspga.vehicles.full_car import CORNER_NAMES, FullCarResponses
+
+    g = GRAVITY_MPS2
+    ms, iy, ix, a, b = (params[k] for k in ("ms", "iy", "ix", "a", "b"))
+    corners = []
+    for name in CORNER_NAMES:
+        axle, side = name.split("_")
+        share = (b if axle == "front" else a) / (a + b) / 2.0
+        corner = _corner(params, specs, f"{name}_", axle[0], ms * g * share)
+        half_track = params[f"t{axle[0]}"] / 2.0
+        path = track_of(road, side)
+        corners.append(
+            {
+                **corner,
+                "x": a if axle == "front" else -b,
+                "y": half_track if side == "left" else -half_track,
+                "delay": 0.0 if axle == "front" else a + b,
+                "road": path,
+                "z0": path.elevation(np.zeros(1))[0][0],
+            }
+        )
+    bars = (params["karb_f"], params["karb_r"])
+
+    def roads_at(t: float) -> tuple[list[float], list[float]]:
+        """Each wheel's road elevation and its rate at t (0 on the flat approach)."""
+        zg, zgd = [0.0] * 4, [0.0] * 4
+        for i, c in enumerate(corners):
+            x = speed_mps * t - c["delay"]
+            if x >= 0.0:
+                z, slope = _elevation(c["road"], x)
+                zg[i], zgd[i] = z - c["z0"], slope * speed_mps
+        return zg, zgd
+
+    def extensions(y: np.ndarray) -> tuple[list[float], list[float]]:
+        z, th, ph = y[0], y[1], y[2]
+        vz, vth, vph = y[7], y[8], y[9]
+        e = [z - c["x"] * th + c["y"] * ph - y[3 + i] for i, c in enumerate(corners)]
+        ev = [vz - c["x"] * vth + c["y"] * vph - y[10 + i] for i, c in enumerate(corners)]
+        return e, ev
+
+    def forces(t: float, y: np.ndarray) -> list[tuple[float, float, float]]:
+        """Per corner: (force on the body, N: suspension and bar; tyre force; the tyre
+        force unclamped)."""
+        zg, zgd = roads_at(t)
+        e, ev = extensions(y)
+        out = []
+        for i, c in enumerate(corners):
+            bar = bars[i // 2] * (e[i] - e[i ^ 1])  # i ^ 1: the same axle's other wheel
+            f = c["suspension"](e[i], ev[i]) - bar
+            raw = c["W"] + c["kt"] * (zg[i] - y[3 + i]) + c["ct"] * (zgd[i] - y[10 + i])
+            out.append((f, max(raw, 0.0) if c["spec"].lift_off else raw, raw))
+        return out
+
+    def accelerations(f: list[tuple[float, float, float]]) -> list[float]:
+        body = [ff for ff, _, _ in f]
+        return [
+            sum(body) / ms - g,
+            sum(-c["x"] * fb for c, fb in zip(corners, body, strict=True)) / iy,
+            sum(c["y"] * fb for c, fb in zip(corners, body, strict=True)) / ix,
+            *((tyre - fb) / c["mus"] - g for c, (fb, tyre, _) in zip(corners, f, strict=True)),
+        ]
+
+    def rhs(t: float, y: np.ndarray) -> list[float]:
+        return [*y[7:], *accelerations(forces(t, y))]
+
+    events = []
+    for i in range(4):
+
+        def extension(t, y, i=i):
+            return extensions(y)[0][i]
+
+        def extension_rate(t, y, i=i):
+            return extensions(y)[1][i]
+
+        raw_tyre = lambda t, y, i=i: forces(t, y)[i][2]  # noqa: E731
+        events += _corner_events(corners[i], extension, extension_rate, raw_tyre)
+    end = float(time_s[-1])
+    kinks = {(a + b) / speed_mps}
+    for path in {id(c["road"]): c["road"] for c in corners}.values():
+        for k in road_kinks_s(path, speed_mps, end):
+            kinks |= {k, k + (a + b) / speed_mps}
+    kinks = sorted(k for k in kinks - {0.0} if k < end)
+    y = _integrate(rhs, events, kinks, end, 14, time_s)
+    n = len(time_s)
+    acc = np.empty((n, 7))
+    load = np.empty((n, 4))
+    for k, t in enumerate(time_s):
+        f = forces(float(t), y[k])
+        acc[k] = accelerations(f)
+        load[k] = [tyre for _, tyre, _ in f]
+    e = np.array([extensions(row)[0] for row in y])
+    ev = np.array([extensions(row)[1] for row in y])
+    static = np.array([[c["W"] for c in corners]])
+    out: dict[str, np.ndarray] = {}
+    for i, (name, c) in enumerate(zip(CORNER_NAMES, corners, strict=True)):
+        out[f"{name}_wheel_disp_m"] = y[None, :, 3 + i]
+        out[f"{name}_travel_m"] = e[None, :, i]
+        out[f"{name}_tire_force_n"] = (load[:, i] - static[0, i])[None]
+        out[f"{name}_susp_velocity_mps"] = ev[None, :, i]
+        out[f"{name}_tire_load_n"] = load[None, :, i]
+        out[f"{name}_damper_force_n"] = np.array([c["damper"](float(v)) for v in ev[:, i]])[None]
+    return FullCarResponses(
+        time_s=np.asarray(time_s),
+        timestep_s=float(time_s[1] - time_s[0]),
+        heave_m=y[None, :, 0],
+        pitch_rad=y[None, :, 1],
+        roll_rad=y[None, :, 2],
+        heave_accel_mps2=acc[None, :, 0],
+        pitch_accel_radps2=acc[None, :, 1],
+        roll_accel_radps2=acc[None, :, 2],
+        seat_accel_mps2=(acc[:, 0] - params["xs"] * acc[:, 1] + params["ys"] * acc[:, 2])[None],
+        **out,
+        static_tire_force_n=static,
+        failure=(None,),
     )

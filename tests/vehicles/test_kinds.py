@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from suspga import config
+from suspga.ride.statistics import from_parameters
 from suspga.sim.evaluation import Evaluator
 from suspga.sim.model import build_model, read_parameters, write_parameters
 from suspga.vehicles import KINDS
@@ -92,5 +93,5 @@ def test_each_kinds_responses_start_at_rest_at_equilibrium(kind):
     flat = dataclasses.replace(scen, road=dataclasses.replace(scen.road, amplitude_m=0.0))
     with Evaluator(flat) as ev:
         metrics = ev.evaluate([{}]).row(0)
-    moving = {k: v for k, v in metrics.items() if "_freq_hz" not in k and k != "objective"}
+    moving = {k: v for k, v in metrics.items() if not from_parameters(k) and k != "objective"}
     assert max(abs(v) for v in moving.values() if np.isfinite(v)) < 1e-9, moving

@@ -1,0 +1,139 @@
+"""The full car: the timesteps that hold the exact 7-DOF reference, packed against
+one-model-per-design throughput, and the shipped NSGA-II study (a benchmark, not a test).
+
+1. Timesteps: for each integrator and timestep, the worst relative error of any
+   metric against the exact linear full car over five designs (the middle of the
+   bounds and four seeded ones) on the scenario's whole road; the largest that holds
+   0.5 % per integrator.
+2. Packing: the same designs simulated in packs (the evaluator's default choice)
+   and one model per design, one thread, interleaved repeats, medians; us per
+   car-step and their ratio.
+3. The study: ``suspga optimize`` as a user runs it (its NSGA-II settings).
+
+Run: python benchmarks/bench_full_car.py [SCENARIO] [--repeat 5] [--steps ...] [--docs]
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import statistics
+import sys
+import time
+
+import numpy as np
+from _timing import Report
+
+from suspga import config
+from suspga.sim.evaluation import Evaluator
+from suspga.study import run_pareto_study
+
+TOL = 0.005
+
+
+def exact_metrics(scen: config.Scenario, designs: list[dict]) -> dict[str, np.ndarray]:
+    params = [scen.parameters(d) for d in designs]
+    kind = scen.kind
+    metrics = kind.ride_metrics(kind.exact(params, scen.road_input), params, body_freq="spring")
+    return metrics
+
+
+def sweep(scen: config.Scenario, designs: list[dict], steps: list[float], out: Report) -> None:
+    out.print(
+        f"timesteps: worst relative error of any metric over {len(designs)} designs, "
+        f"{scen.road.length_m:g} m at {scen.speed_mps:g} m/s"
+    )
+    out.print(f"  {'integrator':<13}{'dt (ms)':>8}{'worst %':>9}  metric")
+    holds: dict[str, list[float]] = {}
+    for dt in steps:
+        at_dt = dataclasses.replace(
+            scen, simulation=dataclasses.replace(scen.simulation, timestep_s=dt)
+        )
+        exact = exact_metrics(at_dt, designs)
+        for integrator in ("implicitfast", "euler", "rk4"):
+            trial = dataclasses.replace(
+                at_dt, simulation=dataclasses.replace(at_dt.simulation, integrator=integrator)
+            )
+            if dt >= config.max_stable_timestep(trial):
+                out.print(f"  {integrator:<13}{dt * 1e3:8.3g}  unstable")
+                continue
+            with Evaluator(trial) as ev:
+                sim = ev.evaluate(designs)
+            errors = {k: float(np.max(np.abs(sim.metrics[k] / exact[k] - 1))) for k in exact}
+            name = max(errors, key=errors.get)
+            out.print(f"  {integrator:<13}{dt * 1e3:8.3g}{100 * errors[name]:9.3f}  {name}")
+            if errors[name] <= TOL:
+                holds.setdefault(integrator, []).append(dt)
+    for integrator in ("implicitfast", "euler", "rk4"):
+        best = max(holds.get(integrator, []), default=None)
+        out.print(
+            f"  {integrator}: largest timestep within 0.5 %: "
+            + (f"{best * 1e3:g} ms" if best else "none of these")
+        )
+    out.print()
+
+
+def packing(scen: config.Scenario, designs: list[dict], repeat: int, out: Report) -> None:
+    steps = len(designs) * scen.nstep
+    times: dict[str, list[float]] = {"one model per design": [], "packed": []}
+    with Evaluator(scen, threads=1, pack_size=1) as alone, Evaluator(scen, threads=1) as packed:
+        alone.evaluate(designs[:2]), packed.evaluate(designs)  # warm
+        size = packed.simulator.pack_size_for(len(designs))
+        for _ in range(repeat):
+            for name, ev in (("one model per design", alone), ("packed", packed)):
+                t0 = time.perf_counter()
+                ev.evaluate(designs)
+                times[name].append(time.perf_counter() - t0)
+    med = {k: statistics.median(v) for k, v in times.items()}
+    out.print(
+        f"packing: {len(designs)} designs x {scen.nstep} steps, "
+        f"{scen.simulation.integrator} {scen.simulation.timestep_s * 1e3:g} ms, 1 thread, "
+        f"median of {repeat} interleaved; packs of {size}"
+    )
+    for name, t in med.items():
+        out.print(f"  {name:<22}{t:7.3f} s  {1e6 * t / steps:6.3f} us/car-step")
+    out.print(
+        f"  packed / one model per design: {med['one model per design'] / med['packed']:.2f}x\n"
+    )
+
+
+def study(scen: config.Scenario, out: Report) -> None:
+    t0 = time.perf_counter()
+    result = run_pareto_study(scen, scen.pareto)
+    wall = time.perf_counter() - t0
+    r, spec = result.result, scen.pareto
+    extra = result.weighted["simulations"] if result.weighted else 0
+    out.print(
+        f"study (suspga optimize: NSGA-II, population {spec.population}, {spec.generations} "
+        f"generations, seed {spec.seed}, then the weighted-sum polish): {wall:.1f} s end to "
+        f"end; NSGA-II {r.wall_s:.1f} s for {r.simulations} simulations, polish {extra} more; "
+        f"front of {len(r.genes)} designs"
+    )
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("scenario", nargs="?", default="scenarios/full_car_iso.yaml")
+    parser.add_argument("--repeat", type=int, default=5)
+    parser.add_argument("--designs", type=int, default=100, help="designs in the packing run")
+    parser.add_argument("--checked", type=int, default=5, help="designs in the timestep sweep")
+    parser.add_argument("--steps", type=float, nargs="+", default=[0.000125, 0.00025, 0.0005])
+    parser.add_argument("--no-study", action="store_true")
+    parser.add_argument("--docs", action="store_true", help="also write docs/performance.md")
+    args = parser.parse_args()
+    scen = config.load(args.scenario)
+    out = Report("full-car", "python benchmarks/bench_full_car.py " + " ".join(sys.argv[1:]))
+    rng = np.random.default_rng(15)
+    genes = scen.genes
+    seeded = [
+        {g.name: float(rng.uniform(g.low, g.high)) for g in genes} for _ in range(args.designs)
+    ]
+    sweep(scen, [{g.name: g.midpoint for g in genes}, *seeded[: args.checked - 1]], args.steps, out)
+    packing(scen, seeded, args.repeat, out)
+    if not args.no_study:
+        study(scen, out)
+    out.write_docs(args.docs)
+
+
+if __name__ == "__main__":
+    main()
