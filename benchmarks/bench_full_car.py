@@ -73,28 +73,35 @@ def sweep(scen: config.Scenario, designs: list[dict], steps: list[float], out: R
     out.print()
 
 
-def packing(scen: config.Scenario, designs: list[dict], repeat: int, out: Report) -> None:
+def packing(
+    scen: config.Scenario, designs: list[dict], repeat: int, sizes: list[int], out: Report
+) -> None:
+    """us per car-step for each pack size (1: one model per design), one thread,
+    interleaved repeats, medians."""
     steps = len(designs) * scen.nstep
-    times: dict[str, list[float]] = {"one model per design": [], "packed": []}
-    with Evaluator(scen, threads=1, pack_size=1) as alone, Evaluator(scen, threads=1) as packed:
-        alone.evaluate(designs[:2]), packed.evaluate(designs)  # warm
-        size = packed.simulator.pack_size_for(len(designs))
+    evaluators = {size: Evaluator(scen, threads=1, pack_size=size) for size in sizes}
+    times: dict[int, list[float]] = {size: [] for size in sizes}
+    try:
+        for ev in evaluators.values():
+            ev.evaluate(designs[:2])  # warm: buffers, packs
         for _ in range(repeat):
-            for name, ev in (("one model per design", alone), ("packed", packed)):
+            for size, ev in evaluators.items():
                 t0 = time.perf_counter()
                 ev.evaluate(designs)
-                times[name].append(time.perf_counter() - t0)
+                times[size].append(time.perf_counter() - t0)
+    finally:
+        for ev in evaluators.values():
+            ev.close()
     med = {k: statistics.median(v) for k, v in times.items()}
     out.print(
         f"packing: {len(designs)} designs x {scen.nstep} steps, "
         f"{scen.simulation.integrator} {scen.simulation.timestep_s * 1e3:g} ms, 1 thread, "
-        f"median of {repeat} interleaved; packs of {size}"
+        f"median of {repeat} interleaved"
     )
-    for name, t in med.items():
-        out.print(f"  {name:<22}{t:7.3f} s  {1e6 * t / steps:6.3f} us/car-step")
-    out.print(
-        f"  packed / one model per design: {med['one model per design'] / med['packed']:.2f}x\n"
-    )
+    out.print(f"  {'designs per pack':<18}{'s':>8}{'us/car-step':>13}{'vs 1':>7}")
+    for size, t in med.items():
+        out.print(f"  {size:<18}{t:8.3f}{1e6 * t / steps:13.3f}{med[sizes[0]] / t:6.2f}x")
+    out.print()
 
 
 def study(scen: config.Scenario, out: Report) -> None:
@@ -118,6 +125,7 @@ def main() -> None:
     parser.add_argument("--designs", type=int, default=100, help="designs in the packing run")
     parser.add_argument("--checked", type=int, default=5, help="designs in the timestep sweep")
     parser.add_argument("--steps", type=float, nargs="+", default=[0.000125, 0.00025, 0.0005])
+    parser.add_argument("--packs", type=int, nargs="+", default=[1, 10, 50, 100])
     parser.add_argument("--no-study", action="store_true")
     parser.add_argument("--docs", action="store_true", help="also write docs/performance.md")
     args = parser.parse_args()
@@ -129,7 +137,7 @@ def main() -> None:
         {g.name: float(rng.uniform(g.low, g.high)) for g in genes} for _ in range(args.designs)
     ]
     sweep(scen, [{g.name: g.midpoint for g in genes}, *seeded[: args.checked - 1]], args.steps, out)
-    packing(scen, seeded, args.repeat, out)
+    packing(scen, seeded, args.repeat, args.packs, out)
     if not args.no_study:
         study(scen, out)
     out.write_docs(args.docs)

@@ -52,7 +52,7 @@ def _plot(title: str, series: list[tuple], x_path: str | None = None) -> dict:
 
 
 REPLAY = {
-    "foxglovePanelTitle": "3D replay of the design (side view, following the body)",
+    "foxglovePanelTitle": "3D replay of the design (three-quarter view, following the body)",
     "followMode": "follow-position",
     "followTf": "body",
     # frames without labels or parent lines (the world origin is far behind the car)
@@ -60,12 +60,13 @@ REPLAY = {
         "enableStats": False,
         "transforms": {"showLabel": False, "axisScale": 0.5, "lineWidth": 0},
     },
-    # a side view: the camera looks across the road at the body, wheels and springs
+    # a three-quarter view from the front left: the camera looks across the road at the
+    # body, wheels and springs, turned enough to show a full car's roll and both tracks
     "cameraState": {
-        "distance": 6,
+        "distance": 7,
         "perspective": True,
-        "phi": 80,
-        "thetaOffset": 0,
+        "phi": 75,
+        "thetaOffset": 30,
         "targetOffset": [0, 0, 0],
     },
     "transforms": {},

@@ -56,7 +56,8 @@ class BatchSimulator:
             design.
         pack_size: designs per packed model; None chooses per batch
             (:meth:`pack_size_for`).
-        max_pack: the largest pack the automatic choice makes (docs/performance.md).
+        max_pack: the largest pack the automatic choice makes; None: the kind's
+            ``max_pack``, else :data:`MAX_PACK` (docs/performance.md).
 
     Packing is exact: each design's sensor data are bit-identical to its rollout alone
     (tested), and a pack in which any design fails is simulated again unpacked.
@@ -75,7 +76,7 @@ class BatchSimulator:
         max_batch_bytes: int = DEFAULT_MAX_BATCH_BYTES,
         packer: Callable[[int], mujoco.MjModel] | None = None,
         pack_size: int | None = None,
-        max_pack: int = MAX_PACK,
+        max_pack: int | None = None,
     ):
         if abs(road.timestep_s - model.opt.timestep) > 1e-15:
             raise ValueError("road time grid and model timestep differ")
@@ -97,7 +98,7 @@ class BatchSimulator:
         self._buffers: tuple[np.ndarray, np.ndarray] | None = None
         self._packer = packer
         self.pack_size = pack_size
-        self.max_pack = max_pack
+        self.max_pack = max_pack or kind.max_pack or MAX_PACK
         self._packs: dict[int, tuple[list[mujoco.MjModel], list[mujoco.MjData]]] = {}
         self._packed_buffers: tuple[np.ndarray, np.ndarray] | None = None
         self._datas = [mujoco.MjData(model) for _ in range(self.nthread)]

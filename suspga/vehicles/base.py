@@ -372,6 +372,8 @@ class Kind:
         derive: (responses, params per design) -> the responses completed with what
             only the designs' parameters give (a nonlinear corner's spring and stop
             forces), for logs and figures; None: nothing to add.
+        max_pack: the most designs per packed model that pays for this kind (its
+            pack-size sweep, docs/performance.md); None: the simulator's default.
     """
 
     name: str
@@ -398,6 +400,7 @@ class Kind:
     corners: tuple[Any, ...] = ()
     components: tuple[tuple[str, Any], ...] = ()
     derive: Callable[[Any, Sequence[Mapping[str, float]]], Any] | None = None
+    max_pack: int | None = None
 
     def fitted(self) -> tuple[tuple[Any, Any], ...]:
         """The corners that carry nonlinear components, with their choice: ((

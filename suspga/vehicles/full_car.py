@@ -671,4 +671,6 @@ KIND = Kind(
     rest=level_ride_height,
     population_axes=("wk_rms_seat_accel", "max_rms_dynamic_tire_load_ratio"),
     corners=CORNERS,
+    # larger packs of this 7-DOF car lose most of the gain (benchmarks/bench_full_car.py)
+    max_pack=10,
 )

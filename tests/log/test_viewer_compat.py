@@ -14,11 +14,13 @@ import json
 from pathlib import Path
 
 import pytest
+import yaml
 from mcap.reader import make_reader
 from mcap_protobuf.decoder import DecoderFactory
 
 from tests.conftest import (
     DATA,
+    ROOT,
     half_mapping,
     pothole_mapping,
     run_cli,
@@ -95,8 +97,8 @@ def _json_schemas(log: Path) -> dict[str, dict]:
 
 @pytest.fixture(scope="module")
 def logs(tmp_path_factory) -> dict[str, Path]:
-    """A quarter-car GA log, a quarter-car NSGA-II log, a half-car GA log and a GA log
-    of the nonlinear quarter car over a pothole."""
+    """A quarter-car GA log, a quarter-car NSGA-II log, a half-car GA log, a GA log
+    of the nonlinear quarter car over a pothole and a full-car NSGA-II log."""
     folder = tmp_path_factory.mktemp("viewer")
     short = {"road__length": 48.8}
     cases = {
@@ -113,6 +115,10 @@ def logs(tmp_path_factory) -> dict[str, Path]:
     cases["half_car"]["road"]["length"] = 40.0
     cases["pothole"] = pothole_mapping()
     cases["pothole"]["ga"] = {"population": 6, "generations": 2, "seed": 1}
+    full = yaml.safe_load((ROOT / "scenarios" / "full_car_iso.yaml").read_text())
+    full["road"]["length"] = 40.0
+    full["nsga2"] = {"population": 8, "generations": 2, "seed": 1}
+    cases["full_car"] = full
     logs = {}
     for name, data in cases.items():
         path = write_scenario(folder, data, f"{name}.yaml")
@@ -122,11 +128,11 @@ def logs(tmp_path_factory) -> dict[str, Path]:
     return logs
 
 
-@pytest.mark.parametrize("name", ["ga", "nsga2", "half_car", "pothole"])
+@pytest.mark.parametrize("name", ["ga", "nsga2", "half_car", "pothole", "full_car"])
 def test_every_channel_of_a_log_parses_in_the_viewer(logs, name):
     schemas = _json_schemas(logs[name])
     assert {"/suspga/individual", "/suspga/generation"} <= set(schemas)
-    if name == "nsga2":
+    if name in ("nsga2", "full_car"):
         assert {"/suspga/pareto/front", "/suspga/pareto/final"} <= set(schemas)
     else:
         assert "/suspga/state" in schemas
@@ -156,11 +162,13 @@ def _latest_before(log: Path, topics: list[str], time_ns: int) -> dict:
 @pytest.mark.parametrize(
     ("name", "frames"),
     [
-        ("ga", {"body", "wheel"}),
-        ("half_car", {"body", "front_wheel", "rear_wheel"}),
-        ("pothole", {"body", "wheel", "contact_wheel"}),
+        ("ga", {"road", "body", "wheel"}),
+        ("half_car", {"road", "body", "front_wheel", "rear_wheel"}),
+        ("pothole", {"road", "body", "wheel", "contact_wheel"}),
+        ("full_car", {"road_left", "road_right", "body", "front_left_wheel",
+                      "front_right_wheel", "rear_left_wheel", "rear_right_wheel"}),
     ],
-)
+)  # fmt: skip
 def test_the_car_survives_a_seek(logs, name, frames):
     log = logs[name]
     with log.open("rb") as handle:
@@ -170,7 +178,7 @@ def test_the_car_survives_a_seek(logs, name, frames):
         assert set(latest) == {"/scene/static", "/scene", "/tf"}, seconds
         entities = [e for topic in ("/scene/static", "/scene") for e in latest[topic].entities]
         ids = {e.id for e in entities}
-        assert frames | {"road"} <= ids, (seconds, ids)
+        assert frames <= ids, (seconds, ids)
         assert any(i.startswith("spring_") for i in ids)
         transforms = {t.child_frame_id: t for t in latest["/tf"].transforms}
         # every entity's frame is in the latest transforms, all stamped at that instant
@@ -181,7 +189,7 @@ def test_the_car_survives_a_seek(logs, name, frames):
         assert "ground" in transforms
 
 
-@pytest.mark.parametrize("name", ["ga", "nsga2", "half_car", "pothole"])
+@pytest.mark.parametrize("name", ["ga", "nsga2", "half_car", "pothole", "full_car"])
 def test_every_layout_panel_has_a_title_the_viewer_shows(logs, name, tmp_path):
     out = tmp_path / "layout.json"
     status, _, err = run_cli(["layout", "--for", str(logs[name]), "--out", str(out)])
