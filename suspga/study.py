@@ -179,6 +179,7 @@ def _restore(
             g["evaluations"],
             g["simulations"],
             g["elapsed_s"],
+            bool(g.get("polish", False)),
         )
         for g in generations
     ]

@@ -249,7 +249,8 @@ def _resume_settings(
                 "only GA runs resume; an NSGA-II run is rerun (same seed, same front)",
                 file=source,
             )
-        params = GAParams(**settings["ga"])
+        # a log written before the final polish existed ran without it
+        params = GAParams(**{"polish": False, **settings["ga"]})
         stop = StopRules(**settings["stop"])
         seed = int(record.metadata["seed"])
         scen_path = Path(record.metadata["scenario_file"])
@@ -304,8 +305,9 @@ def cmd_optimize(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
         _scenario_header(out, scen)
         out.write(
             f"GA        mode {params.mode}, population {params.population}, seed {seed}: "
-            f"stopped ({result.stop_reason}) after {generations} generations, "
-            f"{result.evaluations} evaluations, {result.simulations} simulations, "
+            f"stopped ({result.stop_reason}) after {generations} generations"
+            + (" (the last a polish)" if result.history[-1].polish else "")
+            + f", {result.evaluations} evaluations, {result.simulations} simulations, "
             f"{result.wall_s:.1f} s\n"
         )
         if log_path is not None:

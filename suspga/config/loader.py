@@ -612,7 +612,7 @@ def _objective(data: Any, file: str, kind: Kind) -> ObjectiveSpec:
 GA_KEYS = {
     "mode", "population", "generations", "seed", "q", "crossover_rate", "heuristic_share",
     "mutation_rate", "boundary_share", "uniform_share", "b", "elite", "offspring",
-    "quadratic", "converge_rtol", "stall_generations", "stall_rtol",
+    "quadratic", "polish", "converge_rtol", "stall_generations", "stall_rtol",
 }  # fmt: skip
 
 
@@ -662,6 +662,7 @@ def _ga(data: Any, file: str, genes: int) -> GASpec:
         elite=_whole(r, "elite", base.elite, minimum=0, maximum=population - 1),
         offspring=_offspring(r, base.offspring),
         quadratic=r.flag("quadratic", base.quadratic),
+        polish=r.flag("polish", base.polish),
         **rates,
     )
     defaults = STOP_DEFAULTS[base.mode]

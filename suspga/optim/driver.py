@@ -9,6 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from suspga.optim.ga import GAParams, GAState, GeneticAlgorithm
+from suspga.optim.landscape import compass_search
 from suspga.optim.problem import CachedObjective
 from suspga.optim.termination import (
     Converged,
@@ -51,6 +52,11 @@ STOP_DEFAULTS = {
     "gaot": StopRules(converge_rtol=1e-3, stall_generations=0),
     "suspga": StopRules(converge_rtol=0.0, stall_generations=20),
 }
+
+
+POLISH_STEP, POLISH_MIN_STEP = 0.02, 0.001  # of each gene's range (GAParams.polish)
+# a run the user or a budget cut short ends where it stopped, unpolished
+POLISHED_STOPS = ("stalled", "converged", "max_generations")
 
 
 @dataclass(frozen=True)
@@ -113,10 +119,11 @@ def run_ga(
         ga.restore(state)
         history = list(previous)
         start -= history[-1].elapsed_s
-        reason = first_reason(rules, history)
-    while reason is None:
-        x = ga.ask()
-        ga.tell(problem(x))
+        # a run that ended in its polish stopped on the generation before it
+        reason = first_reason(rules, history[:-1] if history[-1].polish else history)
+
+    def record(polish: bool = False) -> None:
+        """Appends the generation just made to the history and reports it."""
         best, mean, std = population_stats(ga.objective)
         stats = GenerationStats(
             generation=ga.generation,
@@ -126,12 +133,26 @@ def run_ga(
             evaluations=problem.evaluations,
             simulations=problem.simulations,
             elapsed_s=clock() - start,
+            polish=polish,
         )
         history.append(stats)
         for callback in on_generation:
             callback(stats, ga)
+
+    while reason is None:
+        x = ga.ask()
+        ga.tell(problem(x))
+        record()
         reason = first_reason(rules, history)
     best_x, best_f = ga.best
+    polished = bool(history) and history[-1].polish
+    if params.polish and reason in POLISHED_STOPS and np.isfinite(best_f) and not polished:
+        # logged as one more generation, so that the log's counts are the run's
+        best_x, best_f = compass_search(
+            problem, best_x, best_f, step=POLISH_STEP, min_step=POLISH_MIN_STEP
+        )
+        ga.adopt(best_x, best_f)
+        record(polish=True)
     return GAResult(
         best=best_x,
         objective=best_f,

@@ -63,6 +63,10 @@ class GAParams:
         quadratic: replace the last child by the trust-region minimiser of a quadratic
             fitted to the population's best n_coefficients(d) + 2 distinct individuals
             (:mod:`suspga.optim.surrogate`; 8 for 2 genes, off when fewer exist).
+        polish: after the stop, a bound-aware compass search from the best design
+            (``optim.landscape.compass_search``, steps from 2 % of each gene's range
+            down to 0.1 %, each round's 2d trials one batch), which walks along a
+            bound and settles on a kink where the population's last steps stop short.
     """
 
     mode: str = "suspga"
@@ -78,6 +82,7 @@ class GAParams:
     elite: int = 2
     offspring: int = 2
     quadratic: bool = True
+    polish: bool = True
 
 
 DEFAULTS = {
@@ -95,6 +100,7 @@ DEFAULTS = {
         elite=1,
         offspring=0,
         quadratic=False,
+        polish=False,
     ),
     "suspga": GAParams(),
 }
@@ -170,6 +176,17 @@ class GeneticAlgorithm:
             objective=self.objective.copy(),
             rng_state=self.rng.bit_generator.state,
         )
+
+    def adopt(self, x: np.ndarray, f: float) -> None:
+        """Takes a design found outside the GA (the final polish) into the population in
+        place of its worst member, unless it is there already, and counts a generation."""
+        x = np.asarray(x, dtype=float)
+        if not np.any(np.all(self.population == x, axis=1)):
+            worst = int(np.argmax(np.where(np.isfinite(self.objective), self.objective, np.inf)))
+            self.population = self.population.copy()
+            self.objective = self.objective.copy()
+            self.population[worst], self.objective[worst] = x, f
+        self.generation += 1
 
     def restore(self, state: GAState) -> None:
         """Continues from a snapshot: population, generation and random stream."""

@@ -25,6 +25,8 @@ class GenerationStats:
         evaluations: evaluations requested so far (cumulative).
         simulations: rollouts actually run so far (cumulative).
         elapsed_s: wall time since the start, s.
+        polish: the GA's final polish (``GAParams.polish``) made this one, after the
+            stop rule fired on the one before.
     """
 
     generation: int
@@ -34,6 +36,7 @@ class GenerationStats:
     evaluations: int
     simulations: int
     elapsed_s: float
+    polish: bool = False
 
 
 def population_stats(objective: np.ndarray) -> tuple[float, float, float]:

@@ -121,7 +121,7 @@ def test_other_seed_other_run():
 @pytest.mark.parametrize("mode", ["gaot", "suspga"])
 def test_elitism_keeps_the_best_and_the_cache_skips_known_designs(mode):
     problem = CachedObjective(Bowl(), SPACE)
-    params = params_for(mode, generations=20, population=30)
+    params = params_for(mode, generations=20, population=30, polish=False)
     result = run_ga(problem, params, np.random.default_rng(4), stop=StopRules(0, 0))
     best = [h.best for h in result.history]
     assert all(b2 <= b1 for b1, b2 in itertools.pairwise(best))
@@ -203,7 +203,8 @@ def test_optimize_cli_json_reports_the_run(tmp_path):
         "wall_s",
         "stop_reason",
     }
-    assert payload["generations"] <= 6
+    assert payload["generations"] <= 6 + 1  # and the final polish's
+    assert read_log(log).generations[-1]["polish"]
     assert payload["objective"] == payload["metrics"]["objective"]
     # every requested design is in the log; each distinct one was simulated once
     individuals = read_log(log).individuals
@@ -211,7 +212,11 @@ def test_optimize_cli_json_reports_the_run(tmp_path):
     distinct = {tuple(i["genes"].values()) for i in individuals}
     assert payload["simulations"] == len(distinct) == sum(not i["cached"] for i in individuals)
     params = params_for("suspga")
-    assert payload["evaluations"] == params.population + params.offspring * payload["generations"]
+    # two children a generation up to the polish, whose evaluations the log holds too
+    gens = read_log(log).generations
+    ga_evaluations = params.population + params.offspring * (payload["generations"] - 1)
+    assert gens[-2]["evaluations"] == ga_evaluations
+    assert payload["evaluations"] == gens[-1]["evaluations"] > ga_evaluations
     # the same run again gives the same answer; progress went to stderr as plain lines
     out2 = io.StringIO()
     main(
