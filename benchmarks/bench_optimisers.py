@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import json
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -156,14 +157,22 @@ def main() -> None:
         GA_OVERRIDES[key] = value.lower() == "true" if kind is bool else kind(value)
 
     scen = config.load(args.scenario)
+    path = Path(args.scenario).resolve()
+    recorded = path.parent / "truth.json"  # a suite problem's (benchmarks/make_truth.py)
     with Evaluator(scen) as ev:
         space = DesignSpace.from_genes(scen.genes)
         t0 = time.perf_counter()
-        truth = landscape(CachedObjective(ev.evaluate, space), grid=args.grid)
-        f_star = truth.optimum_objective
+        if recorded.exists() and path.stem in json.loads(recorded.read_text()):
+            entry = json.loads(recorded.read_text())[path.stem]
+            f_star, where = entry["objective"], entry["design"]
+            source = "truth.json"
+        else:
+            truth = landscape(CachedObjective(ev.evaluate, space), grid=args.grid)
+            f_star, where = truth.optimum_objective, space.design(truth.optimum)
+            source = f"grid {args.grid}, {time.perf_counter() - t0:.0f} s"
         print(
-            f"{scen.name}: optimum {space.design(truth.optimum)} objective {f_star:.6g} "
-            f"(grid {args.grid}, {time.perf_counter() - t0:.0f} s); target "
+            f"{scen.name}: optimum {where} objective {f_star:.6g} "
+            f"({source}); target "
             f"<= {f_star * (1 + args.rtol):.6g}, budget {args.budget} simulations, "
             f"{args.seeds} seeds\n",
             flush=True,
