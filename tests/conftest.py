@@ -245,6 +245,28 @@ def worst_against_reference(scen: Scenario, designs: list[dict]) -> dict[str, fl
     return worst
 
 
+def linearised_frequencies_hz(scen: Scenario, params: dict) -> np.ndarray:
+    """MuJoCo's own linearisation of a design at rest: the undamped natural frequencies
+    (Hz, ascending) of ``mjd_transitionFD`` at a 10 us step, through ``logm``. Give
+    ``params`` with the damping zeroed."""
+    import mujoco
+    import scipy.linalg
+
+    from suspga.sim.equilibrium import static_equilibrium
+    from suspga.sim.model import build_model, write_parameters
+
+    model = build_model(scen)
+    write_parameters(model, scen.kind, params)
+    model.opt.timestep = 1e-5
+    data = mujoco.MjData(model)
+    data.qpos[:] = static_equilibrium(model).qpos
+    mujoco.mj_forward(model, data)
+    a_d = np.zeros((2 * model.nv, 2 * model.nv))
+    mujoco.mjd_transitionFD(model, data, 1e-8, 1, a_d, None, None, None)
+    rates = np.linalg.eigvals(scipy.linalg.logm(a_d).real / model.opt.timestep)
+    return np.sort(np.abs(rates.imag[rates.imag > 0])) / (2 * np.pi)
+
+
 def worst_against_exact(scen: Scenario, designs: list[dict]) -> dict[str, float]:
     """Per metric (and the objective), the largest relative error of MuJoCo's value
     against the exact linear reference over ``designs`` (the scipy reference for a

@@ -435,6 +435,24 @@ def sensor_fields(readout: Any, corners: Sequence[Corner]) -> dict[str, np.ndarr
     return out
 
 
+def preload_springs(
+    model: Any, prefix: str, corners: Sequence[Corner], values: Mapping[str, float]
+) -> None:
+    """Sets each corner's spring reference length (``qpos_spring``) so that at joint
+    coordinate 0 it carries its static load (``Corner.static_load(values)``, scaled to
+    the model's gravity): a preloaded kind's design ride height (its ``rest``). A joint
+    without stiffness is left alone."""
+    scale = -float(model.opt.gravity[2]) / GRAVITY_MPS2
+    for corner in corners:
+        j = model.joint(prefix + corner.joint)
+        stiffness = float(model.jnt_stiffness[j.id])
+        if stiffness > 0:
+            # the joint's force -k (q - ref) is k ref at q = 0: the load along the
+            # extension, so ref = sign * load / k (sign -1: it pushes the wheel down)
+            load = corner.static_load(values) * scale
+            model.qpos_spring[int(j.qposadr[0])] = corner.sign * load / stiffness
+
+
 def static_weight(mass: str) -> Callable[[Mapping[str, float]], float]:
     """A static load function: the weight of one mass parameter (N)."""
     return lambda values: values[mass] * GRAVITY_MPS2

@@ -53,7 +53,7 @@ from suspga.vehicles.base import (
     site_pos,
     tendon_stiffness,
 )
-from suspga.vehicles.components import Corner, sensor_fields
+from suspga.vehicles.components import Corner, preload_springs, sensor_fields
 
 AXLES = ("front", "rear")
 SIDES = ("left", "right")
@@ -526,15 +526,8 @@ def level_ride_height(model: Model, prefix: str = "") -> None:
     height: suspension joints at zero, wheels level with the CG, body level (each
     spring carries half its axle's share of the body's weight; see
     :func:`~suspga.vehicles.half_car.level_ride_height` for why)."""
-    g = -float(model.opt.gravity[2])
-    p = {name: PARAMETERS[name].read(model, prefix) for name in ("ms", "a", "b")}
-    for corner in CORNER_NAMES:
-        j = model.joint(f"{prefix}{corner}_suspension")
-        stiffness = float(model.jnt_stiffness[j.id])
-        if stiffness > 0:
-            # joint force on the wheel: -k (q - ref); at q = 0 it must push down the load
-            load = _spring_share(p, corner) * g / GRAVITY_MPS2
-            model.qpos_spring[int(j.qposadr[0])] = -load / stiffness
+    values = {name: PARAMETERS[name].read(model, prefix) for name in ("ms", "a", "b")}
+    preload_springs(model, prefix, CORNERS, values)
 
 
 SIGNALS = (

@@ -40,7 +40,7 @@ from suspga.vehicles.base import (
     second_order_state_space,
     site_pos,
 )
-from suspga.vehicles.components import Corner, sensor_fields
+from suspga.vehicles.components import Corner, preload_springs, sensor_fields
 
 
 def _axle(axle: str) -> tuple[Parameter, ...]:
@@ -414,15 +414,8 @@ def level_ride_height(model: Model, prefix: str = "") -> None:
     wheels stand well above the CG, and their weight then adds a pendulum stiffness
     and inertia to the pitch that the textbook pitch-plane model does not have.
     """
-    g = -float(model.opt.gravity[2])
-    ms = PARAMETERS["ms"].read(model, prefix)
-    a, b = PARAMETERS["a"].read(model, prefix), PARAMETERS["b"].read(model, prefix)
-    for joint, share in (("front_suspension", b / (a + b)), ("rear_suspension", a / (a + b))):
-        j = model.joint(prefix + joint)
-        stiffness = float(model.jnt_stiffness[j.id])
-        if stiffness > 0:
-            # joint force on the wheel: -k (q - ref); at q = 0 it must push down the load
-            model.qpos_spring[int(j.qposadr[0])] = -ms * g * share / stiffness
+    values = {name: PARAMETERS[name].read(model, prefix) for name in ("ms", "a", "b")}
+    preload_springs(model, prefix, CORNERS, values)
 
 
 SIGNALS = (

@@ -8,10 +8,8 @@ from __future__ import annotations
 import copy
 from pathlib import Path
 
-import mujoco
 import numpy as np
 import pytest
-import scipy.linalg
 import yaml
 from mcap.reader import make_reader
 from mcap_protobuf.decoder import DecoderFactory
@@ -21,13 +19,14 @@ from suspga.errors import InputError
 from suspga.log.reader import read_log
 from suspga.sim.equilibrium import static_equilibrium
 from suspga.sim.evaluation import Evaluator
-from suspga.sim.model import build_model, write_parameters
+from suspga.sim.model import build_model
 from suspga.vehicles import KINDS
 from suspga.vehicles.full_car import CORNER_NAMES, body_modes_hz, roll_stiffness
 from tests.conftest import (
     ROOT,
     assert_layout_fits,
     assert_png,
+    linearised_frequencies_hz,
     optimize_and_report,
     worst_against_exact,
 )
@@ -224,19 +223,11 @@ def test_body_modes_match_mujoco_linearisation():
     undamped = {f"{n}_{s}": 0.0 for n in ("cs", "ct") for s in "fr"}
     for design in FULL_SPREAD:
         p = {**scen.parameters(design), **undamped}
-        model = build_model(scen)
-        write_parameters(model, scen.kind, p)
-        model.opt.timestep = 1e-5
-        data = mujoco.MjData(model)
-        data.qpos[:] = static_equilibrium(model).qpos
-        mujoco.mj_forward(model, data)
-        a_d = np.zeros((14, 14))
-        mujoco.mjd_transitionFD(model, data, 1e-8, 1, a_d, None, None, None)
-        rates = np.linalg.eigvals(scipy.linalg.logm(a_d).real / model.opt.timestep)
-        omega = np.sort(np.abs(rates.imag[rates.imag > 0]))
         heave, pitch, roll = body_modes_hz([p], "modal")
         np.testing.assert_allclose(
-            np.sort([heave[0], pitch[0], roll[0]]), omega[:3] / (2 * np.pi), rtol=TOL
+            np.sort([heave[0], pitch[0], roll[0]]),
+            linearised_frequencies_hz(scen, p)[:3],
+            rtol=TOL,
         )
         # the roll mode is the body on its axles' roll stiffness, wheels nearly still
         assert body_modes_hz([p], "ride_rate")[2][0] == pytest.approx(roll[0], rel=0.05)

@@ -5,10 +5,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import mujoco
 import numpy as np
 import pytest
-import scipy.linalg
 from mcap.reader import make_reader
 from mcap_protobuf.decoder import DecoderFactory
 
@@ -17,7 +15,7 @@ from suspga.errors import InputError
 from suspga.log.reader import read_log
 from suspga.sim.equilibrium import static_equilibrium
 from suspga.sim.evaluation import Evaluator
-from suspga.sim.model import build_model, write_parameters
+from suspga.sim.model import build_model
 from suspga.vehicles import KINDS
 from suspga.vehicles.half_car import body_modes_hz
 from tests.conftest import (
@@ -26,6 +24,7 @@ from tests.conftest import (
     assert_layout_fits,
     assert_png,
     half_mapping,
+    linearised_frequencies_hz,
     optimize_and_report,
     sine_mapping,
     worst_against_exact,
@@ -134,20 +133,12 @@ def test_body_modes_match_mujoco_linearisation():
     scen = config.from_mapping(half_mapping())
     for design in HALF_SPREAD:
         p = scen.parameters(design)
-        model = build_model(scen)
         undamped = {**p, "cs_f": 0.0, "cs_r": 0.0, "ct_f": 0.0, "ct_r": 0.0}
-        write_parameters(model, scen.kind, undamped)
-        model.opt.timestep = 1e-5
-        data = mujoco.MjData(model)
-        data.qpos[:] = static_equilibrium(model).qpos
-        mujoco.mj_forward(model, data)
-        a_d = np.zeros((8, 8))
-        mujoco.mjd_transitionFD(model, data, 1e-8, 1, a_d, None, None, None)
-        rates = np.linalg.eigvals(scipy.linalg.logm(a_d).real / model.opt.timestep)
-        omega = np.sort(np.abs(rates.imag[rates.imag > 0]))
         bounce, pitch = body_modes_hz([p], "modal")
         np.testing.assert_allclose(
-            np.sort([bounce[0], pitch[0]]), omega[:2] / (2 * np.pi), rtol=TOL
+            np.sort([bounce[0], pitch[0]]),
+            linearised_frequencies_hz(scen, undamped)[:2],
+            rtol=TOL,
         )
 
 
