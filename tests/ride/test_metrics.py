@@ -84,3 +84,15 @@ def test_paper_objective_terms_and_penalties():
     assert objectives.objective(travel, spec)[0] == pytest.approx(1897.5 + 1000 * 0.01 * 1e4)
     failed = {**base, "max_abs_body_accel": np.array([np.nan])}
     assert objectives.objective(failed, spec)[0] == np.inf
+
+
+@pytest.mark.parametrize("freq", [0.5, 1.0, 2.0, 8.0, 31.5])
+def test_we_rotational_weighting_is_its_definition(freq):
+    # ISO 2631-1 Table A.2, We: f1 0.4, f2 100 Hz Butterworth band limits, the
+    # acceleration-velocity transition at f3 = f4 = 1 Hz with Q4 = 0.63, no upward step
+    s = 2j * np.pi * freq
+    w1, w2, w34 = 2 * np.pi * 0.4, 2 * np.pi * 100.0, 2 * np.pi * 1.0
+    hh = s**2 / (s**2 + np.sqrt(2) * w1 * s + w1**2)
+    hl = w2**2 / (s**2 + np.sqrt(2) * w2 * s + w2**2)
+    ht = (1 + s / w34) / (1 + s / (0.63 * w34) + (s / w34) ** 2)
+    assert comfort.gain(np.array(freq), comfort.WE) == pytest.approx(abs(hh * hl * ht), rel=1e-9)
