@@ -13,7 +13,15 @@ tuned on, two to six genes; their truths in benchmarks/problems/truth.json, made
 benchmarks/make_truth.py) with ``--suite``, or the scenarios named (a two-gene one
 without a recorded truth gets its landscape here).
 
-Run: python benchmarks/bench_defaults.py [SCENARIO ...] [--suite] [--seeds 10] [--grid 41] [--docs]
+With ``--widths 1 2 8 32`` it runs each two-gene problem at each batch width W (the
+designs an executor of that width evaluates at once; widths beyond the cores are run on
+this machine's threads, their cost counted in sequential evaluation rounds, a cluster's
+round trips) and reports per W: the share within 0.5 % at stop, the median rounds to
+within 0.5 % (the first generation whose best is there) and at stop, and the ratios
+to W = 2.
+
+Run: python benchmarks/bench_defaults.py [SCENARIO ...] [--suite] [--seeds 10] [--grid 41]
+     [--no-polish] [--widths W ...] [--docs]
 """
 
 from __future__ import annotations
@@ -46,6 +54,73 @@ def truth(scen: config.Scenario, grid: int) -> float:
         return landscape(problem, grid=grid).optimum_objective
 
 
+def problem_truth(
+    out: Report, path: Path, scen: config.Scenario, recorded: dict, grid: int
+) -> float | None:
+    """The recorded truth of a suite problem, else a two-gene scenario's landscape."""
+    if path.stem in recorded and path.resolve().parent == PROBLEMS:
+        f_star = recorded[path.stem]["objective"]
+        out.print(f"{scen.name}: {len(scen.genes)} genes, truth {f_star:.6g} (truth.json)")
+        return f_star
+    if len(scen.genes) == 2:
+        t0 = time.perf_counter()
+        f_star = truth(scen, grid)
+        out.print(
+            f"{scen.name}: truth {f_star:.6g} (landscape, grid {grid}, "
+            f"{time.perf_counter() - t0:.0f} s)"
+        )
+        return f_star
+    out.print(f"{scen.name}: {len(scen.genes)} genes and no recorded truth, skipped")
+    return None
+
+
+def widths_table(out: Report, paths: list[Path], recorded: dict, args) -> None:
+    """Rounds per batch width over the two-gene problems (``--widths``)."""
+    per_width = {w: {"within": 0, "runs": 0, "to": [], "stop": [], "sims": []} for w in args.widths}
+    for path in paths:
+        scen = config.load(path)
+        if len(scen.genes) != 2:
+            continue
+        f_star = problem_truth(out, path, scen, recorded, args.grid)
+        out.print(f"  {'W':>3} {'within':>7} {'rounds to 0.5 %':>16} {'at stop':>8} {'sims':>6}")
+        for w in args.widths:
+            rows = []
+            for seed in range(args.seeds):
+                params = dataclasses.replace(scen.ga.params, batch=w)
+                r = run_study(scen, params, seed, stop=scen.ga.stop).result
+                reached = [g.rounds for g in r.history if g.best <= f_star * (1 + WITHIN)]
+                rows.append((r.objective / f_star - 1.0, reached[0] if reached else None, r))
+            within = sum(e <= WITHIN for e, _, _ in rows)
+            to = [t for _, t, _ in rows if t is not None]
+            med_to = statistics.median(to) if len(to) > len(rows) / 2 else float("inf")
+            med_stop = statistics.median(r.rounds for _, _, r in rows)
+            med_sims = statistics.median(r.simulations for _, _, r in rows)
+            out.print(
+                f"  {w:>3} {f'{within}/{len(rows)}':>7} {med_to:>16g} {med_stop:>8g} {med_sims:>6g}"
+            )
+            acc = per_width[w]
+            acc["within"] += within
+            acc["runs"] += len(rows)
+            acc["to"].append(med_to)
+            acc["stop"].append(med_stop)
+            acc["sims"].append(med_sims)
+    out.print("\nmedian over the two-gene problems of each problem's median:")
+    out.print(f"{'W':>3} {'within 0.5 %':>13} {'rounds to 0.5 %':>16} {'at stop':>8} {'sims':>6}")
+    base = per_width.get(2)
+    for w, acc in per_width.items():
+        to, stop = statistics.median(acc["to"]), statistics.median(acc["stop"])
+        ratio = ""
+        if base is not None:
+            ratio = (
+                f"   W=2 / W={w}: {statistics.median(base['to']) / to:.2f}x to 0.5 %, "
+                f"{statistics.median(base['stop']) / stop:.2f}x at stop"
+            )
+        share = f"{acc['within']}/{acc['runs']}"
+        out.print(
+            f"{w:>3} {share:>13} {to:>16g} {stop:>8g} {statistics.median(acc['sims']):>6g}{ratio}"
+        )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("scenarios", nargs="*")
@@ -55,29 +130,27 @@ def main() -> None:
         "--no-polish", action="store_true", help="the GA without its final polish (before/after)"
     )
     parser.add_argument("--grid", type=int, default=41)
+    parser.add_argument(
+        "--widths", type=int, nargs="+", default=None, help="batch widths W (rounds table)"
+    )
     parser.add_argument("--docs", action="store_true", help="also write docs/performance.md")
     args = parser.parse_args()
-    out = Report("defaults", "python benchmarks/bench_defaults.py " + " ".join(sys.argv[1:]))
+    name = "defaults-widths" if args.widths else "defaults"
+    out = Report(name, "python benchmarks/bench_defaults.py " + " ".join(sys.argv[1:]))
     paths = [Path(p) for p in args.scenarios]
     if args.suite:
         paths += sorted(PROBLEMS.glob("p*.yaml"))
     paths = paths or [Path(p) for p in DEFAULT_SCENARIOS]
     recorded = json.loads((PROBLEMS / "truth.json").read_text())
+    if args.widths:
+        widths_table(out, paths, recorded, args)
+        out.write_docs(args.docs)
+        return
     summary = []
     for path in paths:
         scen = config.load(path)
-        if path.stem in recorded and path.resolve().parent == PROBLEMS:
-            f_star = recorded[path.stem]["objective"]
-            out.print(f"{scen.name}: {len(scen.genes)} genes, truth {f_star:.6g} (truth.json)")
-        elif len(scen.genes) == 2:
-            t0 = time.perf_counter()
-            f_star = truth(scen, args.grid)
-            out.print(
-                f"{scen.name}: truth {f_star:.6g} (landscape, grid {args.grid}, "
-                f"{time.perf_counter() - t0:.0f} s)"
-            )
-        else:
-            out.print(f"{scen.name}: {len(scen.genes)} genes and no recorded truth, skipped")
+        f_star = problem_truth(out, path, scen, recorded, args.grid)
+        if f_star is None:
             continue
         out.print(
             f"  {'seed':>4} {'excess %':>9} {'sims':>5} {'evals':>6} {'gens':>5} "

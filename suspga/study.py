@@ -10,7 +10,7 @@ from __future__ import annotations
 import contextlib
 import json
 from collections.abc import Callable, Iterator, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -83,7 +83,13 @@ def run_study(
     Returns:
         The result. A KeyboardInterrupt propagates after the log is finished.
     """
-    settings = {"ga": params, "stop": stop, "threads": threads}
+
+    def settings(width: int) -> dict:
+        nonlocal params
+        # the GA's batch: the executor's width unless the settings fix it
+        params = replace(params, batch=params.batch or width)
+        return {"ga": params, "stop": stop, "threads": threads}
+
     with _session(scen, threads, executor, log_path, seed, argv, settings) as session:
         evaluator, space, problem, log = session
         resume = None
@@ -118,18 +124,21 @@ def _session(
     log_path: Path | None,
     seed: int,
     argv: Sequence[str],
-    settings: dict,
+    settings: Callable[[int], dict],
 ) -> Iterator[tuple[Evaluator, DesignSpace, CachedObjective, RunLog | None]]:
     """An optimisation's evaluator, executor, cached problem and (optional) log, every
-    individual going to the log; all are closed on the way out, whatever happens."""
+    individual going to the log; all are closed on the way out, whatever happens.
+    ``settings(width)`` gives the run's resolved settings for the executor's width
+    (designs it evaluates at once), for the log's metadata."""
     with Evaluator(scen, threads=threads) as evaluator:
         pool = make_executor(executor, scen, evaluator)
         space = DesignSpace.from_genes(scen.genes)
         problem = CachedObjective(pool.evaluate, space)
         log = None
         try:
+            resolved = settings(pool.width)
             if log_path is not None:
-                log = RunLog(log_path, scen, seed=seed, argv=argv, settings=settings)
+                log = RunLog(log_path, scen, seed=seed, argv=argv, settings=resolved)
                 problem.listeners.append(log.individuals)
             yield evaluator, space, problem, log
         finally:
@@ -169,6 +178,7 @@ def _restore(
         ],
         evaluations=generations[-1]["evaluations"],
         simulations=generations[-1]["simulations"],
+        rounds=int(generations[-1].get("rounds", 0)),
     )
     history = [
         GenerationStats(
@@ -180,6 +190,7 @@ def _restore(
             g["simulations"],
             g["elapsed_s"],
             bool(g.get("polish", False)),
+            int(g.get("rounds", 0)),
         )
         for g in generations
     ]
@@ -284,7 +295,9 @@ def run_pareto_study(
     simulations counted apart) so that the weighted-sum optimum can be set beside it.
     """
     settings = {"nsga2": spec, "threads": threads}
-    with _session(scen, threads, executor, log_path, spec.seed, argv, settings) as session:
+    with _session(
+        scen, threads, executor, log_path, spec.seed, argv, lambda width: settings
+    ) as session:
         evaluator, space, problem, log = session
         callbacks = list(on_generation)
         if log is not None:

@@ -43,6 +43,14 @@ def _add_ga_flags(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--threads", type=_threads, default=None, help="rollout threads (default: all cores)"
     )
+    parser.add_argument(
+        "--batch",
+        type=_positive_int,
+        default=None,
+        metavar="W",
+        help="designs the GA proposes per round (default: ga.batch, else the executor's "
+        "width: its threads or Dask worker threads); fix it for the same run anywhere",
+    )
     parser.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     parser.add_argument("--quiet", action="store_true", help="no progress display on stderr")
 

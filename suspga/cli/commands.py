@@ -221,7 +221,11 @@ def _ga_settings(args: argparse.Namespace, scen: Scenario) -> tuple[GAParams, in
     spec = scen.ga
     overrides = {
         k: v
-        for k, v in (("population", args.population), ("generations", args.generations))
+        for k, v in (
+            ("population", args.population),
+            ("generations", args.generations),
+            ("batch", getattr(args, "batch", None)),
+        )
         if v is not None
     }
     if "population" in overrides and spec.params.elite >= overrides["population"]:
@@ -236,9 +240,9 @@ def _resume_settings(
 ) -> tuple[Scenario, GAParams, StopRules, int, RunRecord]:
     """Scenario, GA settings and seed of the run a log records, for ``--resume``."""
     source = str(args.resume)
-    if args.scenario or args.population or args.generations or args.seed is not None:
+    if args.scenario or args.population or args.generations or args.batch or args.seed is not None:
         raise InputError(
-            "takes no scenario, --seed, --population or --generations: the log holds them",
+            "takes no scenario, --seed, --population, --generations or --batch: the log holds them",
             file="--resume",
         )
     record = read_log(args.resume)
@@ -249,8 +253,8 @@ def _resume_settings(
                 "only GA runs resume; an NSGA-II run is rerun (same seed, same front)",
                 file=source,
             )
-        # a log written before the final polish existed ran without it
-        params = GAParams(**{"polish": False, **settings["ga"]})
+        # a log written before the final polish (or wide batches) ran without it
+        params = GAParams(**{"polish": False, "batch": 1, **settings["ga"]})
         stop = StopRules(**settings["stop"])
         seed = int(record.metadata["seed"])
         scen_path = Path(record.metadata["scenario_file"])
@@ -299,6 +303,8 @@ def cmd_optimize(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
         "metrics": output.json_numbers(study.metrics),
         **_run_counts(result, generations, seed, log_path),
         "mode": params.mode,
+        "batch": result.batch,
+        "rounds": result.rounds,
     }
 
     def table(out: IO[str]) -> None:
@@ -307,7 +313,8 @@ def cmd_optimize(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
             f"GA        mode {params.mode}, population {params.population}, seed {seed}: "
             f"stopped ({result.stop_reason}) after {generations} generations"
             + (" (the last a polish)" if result.history[-1].polish else "")
-            + f", {result.evaluations} evaluations, {result.simulations} simulations, "
+            + f", {result.evaluations} evaluations, {result.simulations} simulations "
+            f"in {result.rounds} rounds (batch {result.batch}), "
             f"{result.wall_s:.1f} s\n"
         )
         if log_path is not None:

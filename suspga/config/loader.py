@@ -612,7 +612,7 @@ def _objective(data: Any, file: str, kind: Kind) -> ObjectiveSpec:
 GA_KEYS = {
     "mode", "population", "generations", "seed", "q", "crossover_rate", "heuristic_share",
     "mutation_rate", "boundary_share", "uniform_share", "b", "elite", "offspring",
-    "quadratic", "polish", "converge_rtol", "stall_generations", "stall_rtol",
+    "quadratic", "polish", "batch", "converge_rtol", "stall_generations", "stall_rtol",
 }  # fmt: skip
 
 
@@ -663,6 +663,7 @@ def _ga(data: Any, file: str, genes: int) -> GASpec:
         offspring=_offspring(r, base.offspring),
         quadratic=r.flag("quadratic", base.quadratic),
         polish=r.flag("polish", base.polish),
+        batch=_whole(r, "batch", base.batch, minimum=0, maximum=MAX_POPULATION),
         **rates,
     )
     defaults = STOP_DEFAULTS[base.mode]

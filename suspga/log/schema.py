@@ -33,6 +33,10 @@ SCHEMAS: dict[str, dict] = {
             "evaluations": {"type": "integer", "description": "requested, cumulative"},
             "simulations": {"type": "integer", "description": "rollouts run, cumulative"},
             "elapsed_s": _NUMBER,
+            "rounds": {
+                "type": "integer",
+                "description": "sequential evaluation rounds, cumulative (absent in older logs)",
+            },
             "polish": {
                 "type": "boolean",
                 "description": "the final polish's generation (absent in older logs)",

@@ -280,6 +280,7 @@ class RunLog:
                 "evaluations": stats.evaluations,
                 "simulations": stats.simulations,
                 "elapsed_s": stats.elapsed_s,
+                "rounds": stats.rounds,
                 "polish": stats.polish,
                 "best_genes": {
                     n: _finite(float(v)) for n, v in zip(names, best_genes, strict=True)

@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
-from suspga.optim.ga import GAParams, GAState, GeneticAlgorithm
+from suspga.optim.ga import GAParams, GAState, GeneticAlgorithm, children
 from suspga.optim.landscape import compass_search
 from suspga.optim.problem import CachedObjective
 from suspga.optim.termination import (
@@ -20,6 +21,8 @@ from suspga.optim.termination import (
     first_reason,
     population_stats,
 )
+
+MIN_STALL_GENERATIONS = 3  # a wide batch's stall window, at least
 
 
 @dataclass(frozen=True)
@@ -36,12 +39,24 @@ class StopRules:
     stall_generations: int = 10
     stall_rtol: float = 1e-5
 
-    def rules(self, max_generations: int) -> list[StopRule]:
+    def rules(self, max_generations: int, breadth: float = 1.0) -> list[StopRule]:
+        """The rules for a run of ``max_generations``.
+
+        Args:
+            max_generations: the generation limit.
+            breadth: children per generation over the narrow GA's (a wide batch): the
+                stall window counts the same number of children, so it shrinks to
+                stall_generations / breadth generations, but to no fewer than
+                :data:`MIN_STALL_GENERATIONS`.
+        """
         rules: list[StopRule] = [MaxGenerations(max_generations)]
         if self.converge_rtol > 0:
             rules.append(Converged(self.converge_rtol))
         if self.stall_generations > 0:
-            rules.append(Stalled(self.stall_generations, self.stall_rtol))
+            window = self.stall_generations
+            if breadth > 1.0:
+                window = max(min(window, MIN_STALL_GENERATIONS), math.ceil(window / breadth))
+            rules.append(Stalled(window, self.stall_rtol))
         return rules
 
 
@@ -70,6 +85,8 @@ class GAResult:
         stop_reason: why it stopped.
         evaluations: evaluations requested.
         simulations: rollouts run.
+        rounds: sequential evaluation rounds (calls that simulated anything).
+        batch: the batch width W the run was made for (``GAParams.batch``).
         wall_s: wall time, s.
     """
 
@@ -79,6 +96,8 @@ class GAResult:
     stop_reason: str
     evaluations: int
     simulations: int
+    rounds: int
+    batch: int
     wall_s: float
 
 
@@ -110,7 +129,8 @@ def run_ga(
         The best design, its objective, the trace and the counts.
     """
     ga = GeneticAlgorithm(problem.space.low, problem.space.high, params, rng)
-    rules = [*stop.rules(params.generations), *extra_rules]
+    breadth = children(params) / params.offspring if params.offspring else 1.0
+    rules = [*stop.rules(params.generations, breadth), *extra_rules]
     history: list[GenerationStats] = []
     start = clock()
     reason = None
@@ -134,6 +154,7 @@ def run_ga(
             simulations=problem.simulations,
             elapsed_s=clock() - start,
             polish=polish,
+            rounds=problem.rounds,
         )
         history.append(stats)
         for callback in on_generation:
@@ -149,7 +170,12 @@ def run_ga(
     if params.polish and reason in POLISHED_STOPS and np.isfinite(best_f) and not polished:
         # logged as one more generation, so that the log's counts are the run's
         best_x, best_f = compass_search(
-            problem, best_x, best_f, step=POLISH_STEP, min_step=POLISH_MIN_STEP
+            problem,
+            best_x,
+            best_f,
+            step=POLISH_STEP,
+            min_step=POLISH_MIN_STEP,
+            width=max(1, params.batch),
         )
         ga.adopt(best_x, best_f)
         record(polish=True)
@@ -160,5 +186,7 @@ def run_ga(
         stop_reason=reason,
         evaluations=problem.evaluations,
         simulations=problem.simulations,
+        rounds=problem.rounds,
+        batch=params.batch,
         wall_s=clock() - start,
     )

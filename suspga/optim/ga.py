@@ -17,6 +17,11 @@ Two modes share the operators in :mod:`suspga.optim.operators`:
   :func:`default_population`). Unchanged individuals cost nothing (the evaluation
   cache).
 
+An executor that evaluates W designs at once (``GAParams.batch``: its threads or Dask
+worker threads) gets a *wide* suspga generation when W exceeds ``offspring``: every
+round then holds at least W designs, so that the rounds, a cluster's round trips, fall
+as W grows (docs/optimisation.md, "Batches as wide as the executor").
+
 Usage::
 
     ga = GeneticAlgorithm(low, high, params, rng)
@@ -35,6 +40,7 @@ from suspga.optim import operators as op
 from suspga.optim.surrogate import first_distinct, n_coefficients, quadratic_minimum
 
 MODES = ("gaot", "suspga")
+STENCIL = 0.1  # a wide batch's stencil radius around the quadratic's minimiser, of the spread
 
 
 @dataclass(frozen=True)
@@ -67,6 +73,15 @@ class GAParams:
             (``optim.landscape.compass_search``, steps from 2 % of each gene's range
             down to 0.1 %, each round's 2d trials one batch), which walks along a
             bound and settles on a kink where the population's last steps stop short.
+        batch: the width W of the executor the designs go to (threads, Dask workers;
+            0: not yet known, :func:`suspga.study.run_study` sets it). A steady-state
+            GA with W > ``offspring`` is *wide*: W children per generation
+            (:func:`children`), half of them the quadratic's (:func:`surrogate_children`),
+            2W survivors (:func:`survivors`) and as many initial designs, a stall
+            window of as many children as the narrow GA's, and a polish that tries
+            several step lengths per round; so sequential rounds fall as W grows.
+            W up to ``offspring`` (1 or 2 by default) is the narrow GA, unchanged;
+            gaot mode ignores it.
     """
 
     mode: str = "suspga"
@@ -83,6 +98,7 @@ class GAParams:
     offspring: int = 2
     quadratic: bool = True
     polish: bool = True
+    batch: int = 0
 
 
 DEFAULTS = {
@@ -109,6 +125,39 @@ DEFAULTS = {
 def params_for(mode: str, **overrides: object) -> GAParams:
     """The mode's defaults (for two genes) with ``overrides`` applied."""
     return replace(DEFAULTS[mode], **overrides)
+
+
+def children(params: GAParams) -> int:
+    """Designs bred per generation: the population for a generational GA, else
+    ``offspring`` or the batch width W, whichever is larger."""
+    if params.offspring == 0:
+        return params.population
+    return max(params.offspring, params.batch)
+
+
+WIDE_POPULATION = 2  # a wide batch's survivors per child (measured: docs/optimisation.md)
+
+
+def survivors(params: GAParams) -> int:
+    """Designs kept from one generation to the next: ``population``, or in a wide
+    batch (W > ``offspring``) WIDE_POPULATION x W if that is more: with W children
+    and only ``population`` survivors, selection is so strong that the population
+    settles in the first basin it finds (measured at W = 8)."""
+    if params.offspring == 0 or children(params) <= params.offspring:
+        return params.population
+    return max(params.population, WIDE_POPULATION * children(params))
+
+
+def surrogate_children(params: GAParams, genes: int) -> int:
+    """How many of a generation's children the quadratic proposes: one in a narrow
+    batch (half its two children); in a wide one (W > ``offspring``) half the batch,
+    the minimiser and stencils around it (measured: docs/optimisation.md)."""
+    if not params.quadratic:
+        return 0
+    width = children(params)
+    if width <= params.offspring:
+        return 1
+    return max(1, width // 2)
 
 
 def default_population(mode: str, genes: int) -> int:
@@ -199,7 +248,8 @@ class GeneticAlgorithm:
     def ask(self) -> np.ndarray:
         """The next designs to evaluate, (n, d): the initial population, then children."""
         if self.population is None:
-            n, d = self.params.population, len(self.low)
+            d = len(self.low)
+            n = max(survivors(self.params), children(self.params) if self.params.offspring else 0)
             self._pending = self.low + self.rng.random((n, d)) * (self.high - self.low)
         else:
             self._pending = self._offspring()
@@ -216,7 +266,7 @@ class GeneticAlgorithm:
                 new_x, new_f = _survivors(
                     np.vstack([self.population, new_x]),
                     np.concatenate([self.objective, new_f]),
-                    self.params.population,
+                    survivors(self.params),
                 )
             elif self.params.elite > 0:
                 new_x, new_f = _elitism(
@@ -228,7 +278,7 @@ class GeneticAlgorithm:
 
     def _offspring(self) -> np.ndarray:
         p, rng = self.params, self.rng
-        n = p.offspring or self.population.shape[0]
+        n = children(p)
         parents_idx = op.geometric_ranking(self.objective, p.q, n, rng)
         x = self.population[parents_idx].copy()
         f = self.objective[parents_idx]
@@ -259,20 +309,38 @@ class GeneticAlgorithm:
             x[nonuniform] = op.nonuniform_mutation(
                 x[nonuniform], self.low, self.high, self.generation + 1, p.generations, p.b, rng
             )
-        if p.quadratic:
-            proposal = self._quadratic_child()
-            if proposal is not None and not np.any(np.all(self.population == proposal, axis=1)):
-                x[-1] = proposal  # (a design already in the population would teach nothing)
+        proposals = self._quadratic_children(surrogate_children(p, len(self.low)))
+        # (a design already in the population would teach nothing)
+        fresh = [q for q in proposals if not np.any(np.all(self.population == q, axis=1))]
+        if fresh:
+            x[n - len(fresh) :] = fresh
         return x
 
-    def _quadratic_child(self) -> np.ndarray | None:
-        """The quadratic fit's proposal for the current population (a population that
-        did not change since the last generation gets the same proposal without a refit)."""
+    def _quadratic_children(self, count: int) -> list[np.ndarray]:
+        """Up to ``count`` proposals of the quadratic fit for the current population:
+        its trust-region minimiser, then the minimiser moved up and down each gene by
+        STENCIL, 2 STENCIL, 4 STENCIL ... of the population's spread in that gene
+        (clipped to the bounds, repeats dropped). A population that did not change
+        since the last generation gets them without a refit."""
+        if count == 0:
+            return []
         key = self.population.tobytes() + self.objective.tobytes()
         if self._fit is None or self._fit[0] != key:
             proposal = quadratic_minimum(self.population, self.objective, self.low, self.high)
             self._fit = (key, proposal)
-        return None if self._fit[1] is None else self._fit[1].copy()
+        proposal = self._fit[1]
+        if proposal is None:
+            return []
+        out = [proposal.copy()]
+        spread = np.ptp(self.population, axis=0)
+        radius = STENCIL
+        while len(out) < count and radius <= 1.0:
+            for step in (*np.diag(radius * spread), *np.diag(-radius * spread)):
+                q = np.clip(proposal + step, self.low, self.high)
+                if len(out) < count and not any(np.array_equal(q, o) for o in out):
+                    out.append(q)
+            radius *= 2.0
+        return out
 
 
 def _elitism(

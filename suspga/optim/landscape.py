@@ -98,6 +98,7 @@ def compass_search(
     *,
     step: float,
     min_step: float = 1e-9,
+    width: int = 1,
 ) -> tuple[np.ndarray, float]:
     """A bound-aware compass (pattern) search in normalised coordinates: from the
     point, try each gene up and down by ``step`` of its range (clipped onto the
@@ -105,20 +106,34 @@ def compass_search(
     ``min_step``. It needs no gradient, so it walks along a bound and settles on a
     kink.
 
+    A batch of ``width`` designs (an executor's width) holds m = width // 2d step
+    lengths at once, up and down each gene: the step, half of it, a quarter ...,
+    and from m = 4 also twice and four times the step (capped at half the range), so
+    that a long walk to a bound takes a few rounds. The search moves to the best
+    improvement and goes on from the step that made it, or from the shortest step
+    halved when none did. m = 1 is the plain search, one round per halving; each round
+    is one call of ``problem``.
+
     Returns:
         (the best genes, their objective).
     """
     space = problem.space
     u, f = space.normalise(np.asarray(start, float)), float(f_start)
+    lengths = max(1, width // (2 * space.dim))
+    longer = min(2, lengths // 4)  # steps longer than h in a wide batch
+    directions = np.vstack([np.eye(space.dim), -np.eye(space.dim)])
     h = step
     while h >= min_step:
-        trial = np.clip(np.vstack([u + h * e for e in (*np.eye(space.dim), *-np.eye(space.dim))]),
-                        0.0, 1.0)  # fmt: skip
-        trial = trial[np.any(trial != u, axis=1)]
+        scales = h * 2.0 ** np.arange(longer, longer - lengths, -1)
+        scales = scales[(scales >= min_step) & ((scales <= 0.5) | (scales == h))]
+        trial = np.clip(u + (scales[:, None, None] * directions).reshape(-1, space.dim), 0.0, 1.0)
+        scale_of = np.repeat(scales, len(directions))
+        moved = np.any(trial != u, axis=1)
+        trial, scale_of = trial[moved], scale_of[moved]
         values = problem(space.denormalise(trial)) if len(trial) else np.empty(0)
         k = int(np.argmin(values)) if len(values) else -1
         if k >= 0 and values[k] < f:
-            u, f = trial[k], float(values[k])
+            u, f, h = trial[k], float(values[k]), float(scale_of[k])
         else:
-            h /= 2.0
+            h = float(scales[-1]) / 2.0
     return space.denormalise(u), f

@@ -83,6 +83,9 @@ class CachedObjective:
             ``objective``, and ``failure``); normally ``Evaluator.evaluate``.
         space: the design space.
         listeners: called with the list of :class:`Record` of every call.
+
+    Counters: ``evaluations`` requested, ``simulations`` run, ``rounds`` the calls
+    that simulated anything (sequential evaluation rounds: a cluster's round trips).
     """
 
     evaluate: Callable[[list[dict[str, float]]], object]
@@ -90,6 +93,7 @@ class CachedObjective:
     listeners: list[Callable[[list[Record]], None]] = field(default_factory=list)
     evaluations: int = 0
     simulations: int = 0
+    rounds: int = 0
     _cache: dict[bytes, tuple[float, dict[str, float], str | None]] = field(
         default_factory=dict, repr=False
     )
@@ -103,6 +107,7 @@ class CachedObjective:
             if key not in self._cache and key not in fresh:
                 fresh[key] = i
         if fresh:
+            self.rounds += 1
             rows = list(fresh.values())
             result = self.evaluate([self.space.design(x[i]) for i in rows])
             for j, key in enumerate(fresh):
@@ -126,6 +131,7 @@ class CachedObjective:
         *,
         evaluations: int,
         simulations: int,
+        rounds: int = 0,
     ) -> None:
         """Restores a run's cache and counters (for resume).
 
@@ -133,12 +139,14 @@ class CachedObjective:
             entries: (genes (d,), objective, metrics, failure) of every design analysed.
             evaluations: evaluations requested so far.
             simulations: rollouts run so far.
+            rounds: evaluation rounds so far.
         """
         for genes, objective, metrics, failure in entries:
             key = np.asarray(genes, dtype=float).tobytes()
             self._cache[key] = (float(objective), dict(metrics), failure)
         self.evaluations = evaluations
         self.simulations = simulations
+        self.rounds = rounds
 
     def lookup(self, x: np.ndarray) -> tuple[float, dict[str, float], str | None] | None:
         """The cached (objective, metrics, failure) of one design, if evaluated."""

@@ -25,6 +25,7 @@ class GenerationStats:
         evaluations: evaluations requested so far (cumulative).
         simulations: rollouts actually run so far (cumulative).
         elapsed_s: wall time since the start, s.
+        rounds: sequential evaluation rounds so far (cumulative; 0 in older logs).
         polish: the GA's final polish (``GAParams.polish``) made this one, after the
             stop rule fired on the one before.
     """
@@ -37,6 +38,7 @@ class GenerationStats:
     simulations: int
     elapsed_s: float
     polish: bool = False
+    rounds: int = 0
 
 
 def population_stats(objective: np.ndarray) -> tuple[float, float, float]:

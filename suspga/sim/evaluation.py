@@ -16,7 +16,7 @@ import numpy as np
 from suspga.config.scenario import Scenario
 from suspga.ride.objectives import objective
 from suspga.sim.model import build_model, build_pack, pack_layout_holds
-from suspga.sim.rollout import DEFAULT_MAX_BATCH_BYTES, BatchSimulator
+from suspga.sim.rollout import DEFAULT_MAX_BATCH_BYTES, BatchSimulator, default_threads
 from suspga.vehicles.base import Responses
 
 
@@ -88,6 +88,13 @@ class Evaluator:
         # the lowest-objective design of the last evaluate() call and its responses,
         # kept so that a log can record a new best without simulating it again
         self.last_best: tuple[dict[str, float], Responses] | None = None
+
+    @property
+    def width(self) -> int:
+        """Designs it simulates at once: the cores this process may use. Not the
+        ``threads`` asked for, so that the thread count never changes a run (the GA's
+        batch follows the width)."""
+        return default_threads()
 
     def __enter__(self) -> Evaluator:
         return self

@@ -11,8 +11,9 @@ of the others), so the seed alone decides the run.
 - ``dask://HOST:PORT``: an existing Dask scheduler.
 
 On Dask, each worker builds its own compiled model and rollout pool once (a worker
-plugin) and keeps them between generations; a generation goes out as a few chunks
-per worker, not one task per individual. A chunk lost with a worker is re-run by
+plugin) and keeps them between generations; a generation goes out as chunks of at
+least MIN_CHUNK designs (up to CHUNKS_PER_WORKER per worker), not one task per
+individual. An executor's ``width`` (designs it simulates at once) is the GA's batch. A chunk lost with a worker is re-run by
 the scheduler elsewhere. A Ray adapter would have the same shape: a per-actor
 evaluator and a map over chunks.
 """
@@ -33,6 +34,7 @@ from suspga.sim.evaluation import Evaluation, Evaluator
 
 PLUGIN_NAME = "suspga-evaluator"
 CHUNKS_PER_WORKER = 4
+MIN_CHUNK = 16  # designs: each chunk costs a call on its worker (measured: docs/performance.md)
 
 
 def parse_executor(spec: str) -> str:
@@ -50,7 +52,13 @@ def parse_executor(spec: str) -> str:
 
 
 class Executor(Protocol):
-    """Where a population is evaluated (the local evaluator, a Dask cluster)."""
+    """Where a population is evaluated (the local evaluator, a Dask cluster).
+
+    ``width``: how many designs it simulates at once (threads, worker threads).
+    """
+
+    @property
+    def width(self) -> int: ...
 
     def evaluate(self, designs: Sequence[Mapping[str, float]]) -> Evaluation: ...
 
@@ -111,10 +119,20 @@ class DaskExecutor:
         scen: the scenario (pickled to the workers; its MJCF text and road are inside
             it, so the workers need no files of their own).
         spec: ``dask-local:N`` or ``dask://HOST:PORT``.
-        chunks_per_worker: chunks a generation is cut into, per worker.
+        chunks_per_worker: chunks a generation is cut into, per worker, at most; a
+            chunk holds at least ``min_chunk`` designs unless every worker would then
+            sit idle (one chunk per worker at least, while there are designs).
+        min_chunk: the fewest designs in a chunk.
     """
 
-    def __init__(self, scen: Scenario, spec: str, *, chunks_per_worker: int = CHUNKS_PER_WORKER):
+    def __init__(
+        self,
+        scen: Scenario,
+        spec: str,
+        *,
+        chunks_per_worker: int = CHUNKS_PER_WORKER,
+        min_chunk: int = MIN_CHUNK,
+    ):
         try:
             from distributed import Client, LocalCluster
         except ImportError:
@@ -123,6 +141,7 @@ class DaskExecutor:
             ) from None
         self.cluster = None
         self.chunks_per_worker = chunks_per_worker
+        self.min_chunk = min_chunk
         try:
             if spec.startswith("dask-local:"):
                 self.cluster = LocalCluster(
@@ -148,10 +167,18 @@ class DaskExecutor:
     def workers(self) -> int:
         return len(self.client.scheduler_info().get("workers", {}))
 
+    @property
+    def width(self) -> int:
+        """The cluster's worker threads now (at least 1)."""
+        workers = self.client.scheduler_info().get("workers", {}).values()
+        return max(1, sum(int(w.get("nthreads", 1)) for w in workers))
+
     def evaluate(self, designs: Sequence[Mapping[str, float]]) -> Evaluation:
         """Same contract as :meth:`Evaluator.evaluate`."""
         designs = [dict(d) for d in designs]
-        nchunk = max(1, min(len(designs), self.chunks_per_worker * max(1, self.workers)))
+        workers = max(1, self.workers)
+        nchunk = min(self.chunks_per_worker * workers, -(-len(designs) // self.min_chunk))
+        nchunk = max(1, min(len(designs), max(nchunk, workers)))
         bounds = np.linspace(0, len(designs), nchunk + 1).round().astype(int)
         chunks = [designs[a:b] for a, b in itertools.pairwise(bounds) if b > a]
         futures = self.client.map(evaluate_chunk, chunks, plugin=self.plugin, pure=False, retries=2)

@@ -118,6 +118,7 @@ def test_dask_local_equals_local_evaluation():
     executor = DaskExecutor(scen, "dask-local:2")
     try:
         assert executor.workers == 2
+        assert executor.width == 2  # two single-threaded workers: the GA's batch
         assert_same(executor.evaluate(batch), expected)
         # the scheduler and workers listen on loopback only
         info = executor.client.scheduler_info()
@@ -127,7 +128,11 @@ def test_dask_local_equals_local_evaluation():
         executor.close()
 
 
-def test_external_cluster_run_equals_local_run(cluster):
+@pytest.mark.parametrize("batch", [None, 8])
+def test_external_cluster_run_equals_local_run(cluster, batch):
+    """Same seed and same batch width: the same run on the cluster as on local threads
+    (the cluster's width, two worker threads, and this machine's cores agree; a fixed
+    ``--batch`` makes a wide run)."""
     args = [
         "optimize",
         str(KNOWN),
@@ -138,6 +143,7 @@ def test_external_cluster_run_equals_local_run(cluster):
         "--json",
         "--quiet",
         "--no-log",
+        *(["--batch", str(batch)] if batch else ["--threads", "2"]),
     ]
     outs = []
     for extra in ([], ["--executor", f"dask://{cluster}"]):
@@ -145,7 +151,16 @@ def test_external_cluster_run_equals_local_run(cluster):
         assert main([*args, *extra], out=out, err=io.StringIO()) == 0
         outs.append(json.loads(out.getvalue()))
     local, remote = outs
-    for key in ("best", "objective", "metrics", "evaluations", "simulations", "generations"):
+    assert local["batch"] == remote["batch"] == (batch or 2)
+    for key in (
+        "best",
+        "objective",
+        "metrics",
+        "evaluations",
+        "simulations",
+        "generations",
+        "rounds",
+    ):
         assert local[key] == remote[key], key
 
 

@@ -1,0 +1,159 @@
+"""Batches as wide as the executor: a width of one or two is the narrow GA, a wide batch
+fills every round and needs fewer of them, on analytic objectives whose optimum is known
+(on a bound and a kink; at the bottom of a curved valley)."""
+
+from __future__ import annotations
+
+import dataclasses
+import io
+import itertools
+import json
+import statistics
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from suspga.cli import main
+from suspga.log.reader import read_log
+from suspga.optim.driver import STOP_DEFAULTS, StopRules, run_ga
+from suspga.optim.ga import GeneticAlgorithm, children, params_for
+from suspga.optim.landscape import compass_search
+from suspga.optim.problem import CachedObjective, DesignSpace
+from suspga.optim.termination import Stalled
+from suspga.sim.rollout import default_threads
+from tests.conftest import DATA
+
+KNOWN = DATA / "known_optimum.yaml"
+
+SPACE = DesignSpace(("ks", "cs"), np.array([40000.0, 10000.0]), np.array([170000.0, 140000.0]))
+
+# name -> (objective of ks, cs; its minimum over SPACE, worked out by hand)
+OBJECTIVES = {
+    # ks wants to go below its bound (the minimum on ks = 40,000); a kink at cs = 77,777
+    "bound and kink": (
+        lambda ks, cs: ((ks - 30000) / 1e4) ** 2 + np.abs(cs - 77777) / 1e4 + 10,
+        11.0,
+    ),
+    # a curved valley (Rosenbrock's, scaled): minimum 1 at ks = 105,000, cs = 75,000
+    "curved valley": (
+        lambda ks, cs: (
+            1.0
+            + (1 - (ks - 40000) / 65000) ** 2
+            + 4 * ((cs - 10000) / 65000 - ((ks - 40000) / 65000) ** 2) ** 2
+        ),
+        1.0,
+    ),
+}
+
+
+def as_problem(f) -> CachedObjective:
+    def evaluate(designs):
+        x = np.array([[d["ks"], d["cs"]] for d in designs])
+        values = f(x[:, 0], x[:, 1])
+        return SimpleNamespace(metrics={"objective": values}, failure=(None,) * len(values))
+
+    return CachedObjective(evaluate, SPACE)
+
+
+def run(name: str, batch: int, seed: int):
+    f, _ = OBJECTIVES[name]
+    params = params_for("suspga", batch=batch)
+    return run_ga(as_problem(f), params, np.random.default_rng(seed), stop=STOP_DEFAULTS["suspga"])
+
+
+def test_a_batch_of_one_or_two_is_the_narrow_ga():
+    """(So a run on one core or two is the same run.)"""
+    runs = [run("curved valley", batch, seed=3) for batch in (0, 1, 2)]
+    first = runs[0]
+    for other in runs[1:]:
+        np.testing.assert_array_equal(other.best, first.best)
+        assert [dataclasses.replace(h, elapsed_s=0) for h in other.history] == [
+            dataclasses.replace(h, elapsed_s=0) for h in first.history
+        ]
+    assert children(params_for("suspga", batch=2)) == 2
+
+
+def test_every_generation_fills_the_batch():
+    params = params_for("suspga", batch=12)
+    ga = GeneticAlgorithm(SPACE.low, SPACE.high, params, np.random.default_rng(0))
+    f, _ = OBJECTIVES["curved valley"]
+    for _ in range(6):
+        x = ga.ask()
+        assert len(x) >= 12
+        assert np.all((x >= SPACE.low) & (x <= SPACE.high))
+        ga.tell(f(x[:, 0], x[:, 1]))
+    assert len(ga.population) == 24  # two survivors per child, more than population 8
+
+
+@pytest.mark.parametrize("name", sorted(OBJECTIVES))
+def test_wide_batches_reach_the_optimum_in_fewer_rounds(name):
+    _, minimum = OBJECTIVES[name]
+    rounds = {}
+    for batch in (2, 32):
+        results = [run(name, batch, seed) for seed in range(6)]
+        for r in results:
+            assert r.objective <= minimum * 1.005, (batch, r.objective)
+        rounds[batch] = statistics.median(r.rounds for r in results)
+    assert rounds[32] * 3 <= rounds[2], rounds
+
+
+def test_a_wide_compass_search_lands_on_the_bound_in_fewer_rounds():
+    f, minimum = OBJECTIVES["bound and kink"]
+    start = np.array([90000.0, 30000.0])
+    found = {}
+    for width in (1, 32):
+        problem = as_problem(f)
+        x, fx = compass_search(
+            problem, start, float(f(*start)), step=0.02, min_step=1e-6, width=width
+        )
+        found[width] = (fx, problem.rounds, x)
+    for fx, _, x in found.values():
+        assert x[0] == SPACE.low[0]  # on the bound exactly
+        assert fx == pytest.approx(minimum, rel=1e-5)
+    assert found[32][1] * 2 <= found[1][1], found
+
+
+def test_the_stall_window_counts_children_not_generations():
+    rules = StopRules(stall_generations=20, stall_rtol=1e-5)
+
+    def window(breadth: float) -> int:
+        (stall,) = [r for r in rules.rules(100, breadth) if isinstance(r, Stalled)]
+        return stall.generations
+
+    assert window(1.0) == 20
+    assert window(4.0) == 5  # 8 children a generation: 40 children, as the narrow GA's
+    assert window(16.0) == 3  # never fewer than three generations
+    narrow = dataclasses.replace(rules, stall_generations=2)
+    assert [r.generations for r in narrow.rules(100, 16.0) if isinstance(r, Stalled)] == [2]
+
+
+def test_the_batch_is_the_executors_width_unless_fixed(tmp_path):
+    """``suspga optimize``: the local executor's width is the machine's cores, whatever
+    the thread count (which never changes a run); ``--batch`` fixes the width; the log
+    records it and the rounds."""
+    runs = {}
+    for label, extra in {
+        "1 thread": ["--threads", "1"],
+        "2 threads": ["--threads", "2"],
+        "batch 6": ["--threads", "1", "--batch", "6"],
+    }.items():
+        log = tmp_path / f"{label}.mcap"
+        out = io.StringIO()
+        args = ["optimize", str(KNOWN), "--seed", "2", "--generations", "4", "--json"]
+        assert main([*args, "--log", str(log), *extra], out=out, err=io.StringIO()) == 0
+        runs[label] = (json.loads(out.getvalue()), read_log(log))
+    cores = default_threads()
+    for label, width in (("1 thread", cores), ("2 threads", cores), ("batch 6", 6)):
+        payload, record = runs[label]
+        assert payload["batch"] == width
+        assert json.loads(record.metadata["settings"])["ga"]["batch"] == width
+        rounds = [g["rounds"] for g in record.generations]
+        assert rounds[0] == 1 and rounds[-1] == payload["rounds"]
+        assert all(b >= a for a, b in itertools.pairwise(rounds))
+    narrow, other_narrow = runs["1 thread"][0], runs["2 threads"][0]
+    for key in ("best", "objective", "evaluations", "simulations", "rounds"):
+        assert narrow[key] == other_narrow[key], key
+    # a wide generation: 2 x 6 initial designs, then 6 children a generation
+    gens = runs["batch 6"][1].generations
+    assert [g["evaluations"] for g in gens[:3]] == [12, 18, 24]
