@@ -65,11 +65,12 @@ class StopRules:
 # (docs/optimisation.md has the measurements)
 STOP_DEFAULTS = {
     "gaot": StopRules(converge_rtol=1e-3, stall_generations=0),
-    "suspga": StopRules(converge_rtol=0.0, stall_generations=20),
+    "suspga": StopRules(converge_rtol=0.0, stall_generations=12),
 }
 
 
 POLISH_STEP, POLISH_MIN_STEP = 0.02, 0.001  # of each gene's range (GAParams.polish)
+POLISH_DIAGONALS = True  # the polish also steps across gene pairs (compass_search)
 # a run the user or a budget cut short ends where it stopped, unpolished
 POLISHED_STOPS = ("stalled", "converged", "max_generations")
 
@@ -176,6 +177,7 @@ def run_ga(
             step=POLISH_STEP,
             min_step=POLISH_MIN_STEP,
             width=max(1, params.batch),
+            diagonals=POLISH_DIAGONALS,
         )
         ga.adopt(best_x, best_f)
         record(polish=True)

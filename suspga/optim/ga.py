@@ -71,8 +71,10 @@ class GAParams:
             (:mod:`suspga.optim.surrogate`; 8 for 2 genes, off when fewer exist).
         polish: after the stop, a bound-aware compass search from the best design
             (``optim.landscape.compass_search``, steps from 2 % of each gene's range
-            down to 0.1 %, each round's 2d trials one batch), which walks along a
-            bound and settles on a kink where the population's last steps stop short.
+            down to 0.1 %, each round's 2d trials one batch, and steps across each
+            pair of genes before a halving), which walks along a bound and a
+            constraint's edge and settles on a kink where the population's last
+            steps stop short.
         batch: the width W of the executor the designs go to (threads, Dask workers;
             0: not yet known, :func:`suspga.study.run_study` sets it). A steady-state
             GA with W > ``offspring`` is *wide*: W children per generation

@@ -99,6 +99,7 @@ def compass_search(
     step: float,
     min_step: float = 1e-9,
     width: int = 1,
+    diagonals: bool = False,
 ) -> tuple[np.ndarray, float]:
     """A bound-aware compass (pattern) search in normalised coordinates: from the
     point, try each gene up and down by ``step`` of its range (clipped onto the
@@ -114,6 +115,12 @@ def compass_search(
     halved when none did. m = 1 is the plain search, one round per halving; each round
     is one call of ``problem``.
 
+    With ``diagonals``, a round in which no gene's step improves is followed by one
+    that moves two genes at once (each pair up/down, up/up ...) by the same steps
+    before the step is halved; a diagonal success doubles the step (up to ``step``),
+    so that the search follows a ridge across the axes, such as a constraint's edge
+    that lowering one gene alone crosses.
+
     Returns:
         (the best genes, their objective).
     """
@@ -121,8 +128,13 @@ def compass_search(
     u, f = space.normalise(np.asarray(start, float)), float(f_start)
     lengths = max(1, width // (2 * space.dim))
     longer = min(2, lengths // 4)  # steps longer than h in a wide batch
-    directions = np.vstack([np.eye(space.dim), -np.eye(space.dim)])
-    h = step
+    eye = np.eye(space.dim)
+    axes = np.vstack([eye, -eye])
+    pairs = [eye[i] * a + eye[j] * b
+             for i in range(space.dim) for j in range(i + 1, space.dim)
+             for a in (1, -1) for b in (1, -1)]  # fmt: skip
+    across = np.array(pairs) if diagonals and pairs else None
+    h, directions = step, axes
     while h >= min_step:
         scales = h * 2.0 ** np.arange(longer, longer - lengths, -1)
         scales = scales[(scales >= min_step) & ((scales <= 0.5) | (scales == h))]
@@ -134,6 +146,11 @@ def compass_search(
         k = int(np.argmin(values)) if len(values) else -1
         if k >= 0 and values[k] < f:
             u, f, h = trial[k], float(values[k]), float(scale_of[k])
+            if directions is across:
+                h = min(2.0 * h, step)
+            directions = axes
+        elif across is not None and directions is axes:
+            directions = across  # the same steps across two genes, then halve
         else:
-            h = float(scales[-1]) / 2.0
+            h, directions = float(scales[-1]) / 2.0, axes
     return space.denormalise(u), f

@@ -13,9 +13,9 @@ of the others), so the seed alone decides the run.
 On Dask, each worker builds its own compiled model and rollout pool once (a worker
 plugin) and keeps them between generations; a generation goes out as chunks of at
 least MIN_CHUNK designs (up to CHUNKS_PER_WORKER per worker), not one task per
-individual. An executor's ``width`` (designs it simulates at once) is the GA's batch. A chunk lost with a worker is re-run by
-the scheduler elsewhere. A Ray adapter would have the same shape: a per-actor
-evaluator and a map over chunks.
+individual. An executor's ``width`` (designs it simulates at once) is the GA's batch.
+A chunk lost with a worker is re-run by the scheduler elsewhere. A Ray adapter would
+have the same shape: a per-actor evaluator and a map over chunks.
 """
 
 from __future__ import annotations

@@ -8,7 +8,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from suspga.optim.landscape import landscape
+from suspga.optim.landscape import compass_search, landscape
 from suspga.optim.problem import CachedObjective, DesignSpace
 
 SPACE = DesignSpace(("ks", "cs"), np.array([40000.0, 10000.0]), np.array([170000.0, 140000.0]))
@@ -52,3 +52,25 @@ def test_a_bound_optimum_lands_on_the_bound():
     land = landscape(as_problem(OBJECTIVES["bound and kink"]), grid=41)
     assert land.optimum[0] == 40000.0  # exactly on the bound, not short of it
     assert land.optimum[1] == pytest.approx(77777, abs=1.0)  # on the kink
+
+
+def test_the_diagonal_compass_search_follows_a_ridge_the_axes_cannot():
+    """A kink along the diagonal of the normalised box: a step in one gene alone leaves
+    the ridge and costs more than it gains, so the plain search stops where it starts;
+    the diagonal steps walk the ridge to its lowest point u = (0.8, 0.8)."""
+
+    def f(ks, cs):
+        a, b = SPACE.normalise(np.stack([ks, cs], axis=-1)).T
+        return 10 * np.abs(a - b) + (a + b - 1.6) ** 2 + 1
+
+    start = SPACE.denormalise(np.array([0.3, 0.3]))
+    found = {}
+    for diagonals in (False, True):
+        problem = as_problem(f)
+        found[diagonals] = compass_search(
+            problem, start, float(f(*start)), step=0.02, min_step=1e-7, diagonals=diagonals
+        )
+    np.testing.assert_array_equal(found[False][0], start)  # stuck at the start
+    u = SPACE.normalise(found[True][0])
+    np.testing.assert_allclose(u, [0.8, 0.8], atol=1e-5)
+    assert found[True][1] == pytest.approx(1.0, abs=1e-4)
