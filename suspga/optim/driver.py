@@ -22,7 +22,10 @@ from suspga.optim.termination import (
     population_stats,
 )
 
-MIN_STALL_GENERATIONS = 3  # a wide batch's stall window, at least
+# a wide batch's stall window: as many generations as hold this many children (the
+# narrow GA's window before its polish stepped across genes: 20 generations of 2), but
+# at least MIN_STALL_GENERATIONS (measured: docs/optimisation.md)
+WIDE_STALL_CHILDREN, NARROW_CHILDREN, MIN_STALL_GENERATIONS = 40, 2, 2
 
 
 @dataclass(frozen=True)
@@ -44,10 +47,10 @@ class StopRules:
 
         Args:
             max_generations: the generation limit.
-            breadth: children per generation over the narrow GA's (a wide batch): the
-                stall window counts the same number of children, so it shrinks to
-                stall_generations / breadth generations, but to no fewer than
-                :data:`MIN_STALL_GENERATIONS`.
+            breadth: children per generation over the narrow GA's two (a wide
+                batch): the stall window then spans WIDE_STALL_CHILDREN children,
+                ⌈40 / (2 breadth)⌉ generations, but no fewer than
+                MIN_STALL_GENERATIONS (nor more than ``stall_generations``).
         """
         rules: list[StopRule] = [MaxGenerations(max_generations)]
         if self.converge_rtol > 0:
@@ -55,7 +58,8 @@ class StopRules:
         if self.stall_generations > 0:
             window = self.stall_generations
             if breadth > 1.0:
-                window = max(min(window, MIN_STALL_GENERATIONS), math.ceil(window / breadth))
+                wide = math.ceil(WIDE_STALL_CHILDREN / (breadth * NARROW_CHILDREN))
+                window = min(window, max(MIN_STALL_GENERATIONS, wide))
             rules.append(Stalled(window, self.stall_rtol))
         return rules
 

@@ -119,7 +119,8 @@ def compass_search(
     that moves two genes at once (each pair up/down, up/up ...) by the same steps
     before the step is halved; a diagonal success doubles the step (up to ``step``),
     so that the search follows a ridge across the axes, such as a constraint's edge
-    that lowering one gene alone crosses.
+    that lowering one gene alone crosses. A batch with room for every direction at two
+    lengths or more tries the pairs in every round instead.
 
     Returns:
         (the best genes, their objective).
@@ -134,6 +135,11 @@ def compass_search(
              for i in range(space.dim) for j in range(i + 1, space.dim)
              for a in (1, -1) for b in (1, -1)]  # fmt: skip
     across = np.array(pairs) if diagonals and pairs else None
+    if across is not None and width // (len(axes) + len(across)) >= 2:
+        # a batch wide enough for every direction at two lengths or more: all at once
+        axes, across = np.vstack([axes, across]), None
+        lengths = width // len(axes)
+        longer = min(2, lengths // 4)
     h, directions = step, axes
     while h >= min_step:
         scales = h * 2.0 ** np.arange(longer, longer - lengths, -1)

@@ -115,15 +115,17 @@ def test_a_wide_compass_search_lands_on_the_bound_in_fewer_rounds():
 
 
 def test_the_stall_window_counts_children_not_generations():
-    rules = StopRules(stall_generations=20, stall_rtol=1e-5)
+    rules = StopRules(stall_generations=12, stall_rtol=1e-5)
 
     def window(breadth: float) -> int:
         (stall,) = [r for r in rules.rules(100, breadth) if isinstance(r, Stalled)]
         return stall.generations
 
-    assert window(1.0) == 20
-    assert window(4.0) == 5  # 8 children a generation: 40 children, as the narrow GA's
-    assert window(16.0) == 3  # never fewer than three generations
+    assert window(1.0) == 12
+    assert window(4.0) == 5  # 8 children a generation: 5 generations hold 40 children
+    assert window(16.0) == 2  # 32 children a generation: 2 generations hold 64
+    assert window(64.0) == 2  # never fewer than two generations
+    assert window(1.5) == 12  # nor more than the narrow GA's
     narrow = dataclasses.replace(rules, stall_generations=2)
     assert [r.generations for r in narrow.rules(100, 16.0) if isinstance(r, Stalled)] == [2]
 
