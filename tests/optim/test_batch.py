@@ -35,12 +35,12 @@ OBJECTIVES = {
         lambda ks, cs: ((ks - 30000) / 1e4) ** 2 + np.abs(cs - 77777) / 1e4 + 10,
         11.0,
     ),
-    # a curved valley (Rosenbrock's, scaled): minimum 1 at ks = 105,000, cs = 75,000
+    # a long curved valley (Rosenbrock's, scaled): minimum 1 at ks = 105,000, cs = 75,000
     "curved valley": (
         lambda ks, cs: (
             1.0
             + (1 - (ks - 40000) / 65000) ** 2
-            + 4 * ((cs - 10000) / 65000 - ((ks - 40000) / 65000) ** 2) ** 2
+            + 20 * ((cs - 10000) / 65000 - ((ks - 40000) / 65000) ** 2) ** 2
         ),
         1.0,
     ),
