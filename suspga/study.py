@@ -85,13 +85,15 @@ def run_study(
     """
 
     def settings(width: int) -> dict:
-        nonlocal params
         # the GA's batch: the executor's width unless the settings fix it
-        params = replace(params, batch=params.batch or width)
-        return {"ga": params, "stop": stop, "threads": threads}
+        return {
+            "ga": replace(params, batch=params.batch or width),
+            "stop": stop,
+            "threads": threads,
+        }
 
     with _session(scen, threads, executor, log_path, seed, argv, settings) as session:
-        evaluator, space, problem, log = session
+        evaluator, space, problem, log, resolved = session
         resume = None
         if resume_from is not None:
             resume = _restore(resume_from, problem, space)
@@ -102,7 +104,7 @@ def run_study(
             callbacks.insert(0, _log_generation(log, evaluator, space))
         result = run_ga(
             problem,
-            params,
+            resolved["ga"],
             np.random.default_rng(seed),
             stop=stop,
             on_generation=callbacks,
@@ -125,11 +127,11 @@ def _session(
     seed: int,
     argv: Sequence[str],
     settings: Callable[[int], dict],
-) -> Iterator[tuple[Evaluator, DesignSpace, CachedObjective, RunLog | None]]:
-    """An optimisation's evaluator, executor, cached problem and (optional) log, every
-    individual going to the log; all are closed on the way out, whatever happens.
-    ``settings(width)`` gives the run's resolved settings for the executor's width
-    (designs it evaluates at once), for the log's metadata."""
+) -> Iterator[tuple[Evaluator, DesignSpace, CachedObjective, RunLog | None, dict]]:
+    """An optimisation's evaluator, executor, cached problem, (optional) log and
+    resolved settings, every individual going to the log; all are closed on the way
+    out, whatever happens. ``settings(width)`` resolves the run's settings for the
+    executor's width (designs it evaluates at once); the log's metadata records them."""
     with Evaluator(scen, threads=threads) as evaluator:
         pool = make_executor(executor, scen, evaluator)
         space = DesignSpace.from_genes(scen.genes)
@@ -140,7 +142,7 @@ def _session(
             if log_path is not None:
                 log = RunLog(log_path, scen, seed=seed, argv=argv, settings=resolved)
                 problem.listeners.append(log.individuals)
-            yield evaluator, space, problem, log
+            yield evaluator, space, problem, log, resolved
         finally:
             if log is not None:
                 log.close()
@@ -298,7 +300,7 @@ def run_pareto_study(
     with _session(
         scen, threads, executor, log_path, spec.seed, argv, lambda width: settings
     ) as session:
-        evaluator, space, problem, log = session
+        evaluator, space, problem, log, _ = session
         callbacks = list(on_generation)
         if log is not None:
             callbacks.insert(0, lambda entry: log.front(entry, spec.objectives))

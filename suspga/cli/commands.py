@@ -224,7 +224,7 @@ def _ga_settings(args: argparse.Namespace, scen: Scenario) -> tuple[GAParams, in
         for k, v in (
             ("population", args.population),
             ("generations", args.generations),
-            ("batch", getattr(args, "batch", None)),
+            ("batch", args.batch),
         )
         if v is not None
     }

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from suspga.optim.ga import GAParams, GAState, GeneticAlgorithm, children
+from suspga.optim.ga import GAParams, GAState, GeneticAlgorithm, children, is_wide
 from suspga.optim.landscape import compass_search
 from suspga.optim.problem import CachedObjective
 from suspga.optim.termination import (
@@ -25,7 +25,7 @@ from suspga.optim.termination import (
 # a wide batch's stall window: as many generations as hold this many children (the
 # narrow GA's window before its polish stepped across genes: 20 generations of 2), but
 # at least MIN_STALL_GENERATIONS (measured: docs/optimisation.md)
-WIDE_STALL_CHILDREN, NARROW_CHILDREN, MIN_STALL_GENERATIONS = 40, 2, 2
+WIDE_STALL_CHILDREN, MIN_STALL_GENERATIONS = 40, 2
 
 
 @dataclass(frozen=True)
@@ -42,23 +42,23 @@ class StopRules:
     stall_generations: int = 10
     stall_rtol: float = 1e-5
 
-    def rules(self, max_generations: int, breadth: float = 1.0) -> list[StopRule]:
+    def rules(self, max_generations: int, wide_children: int = 0) -> list[StopRule]:
         """The rules for a run of ``max_generations``.
 
         Args:
             max_generations: the generation limit.
-            breadth: children per generation over the narrow GA's two (a wide
-                batch): the stall window then spans WIDE_STALL_CHILDREN children,
-                ⌈40 / (2 breadth)⌉ generations, but no fewer than
-                MIN_STALL_GENERATIONS (nor more than ``stall_generations``).
+            wide_children: a wide generation's children W (``ga.is_wide``; 0: a
+                narrow GA): the stall window then spans WIDE_STALL_CHILDREN children,
+                ⌈40 / W⌉ generations, but no fewer than MIN_STALL_GENERATIONS (nor
+                more than ``stall_generations``).
         """
         rules: list[StopRule] = [MaxGenerations(max_generations)]
         if self.converge_rtol > 0:
             rules.append(Converged(self.converge_rtol))
         if self.stall_generations > 0:
             window = self.stall_generations
-            if breadth > 1.0:
-                wide = math.ceil(WIDE_STALL_CHILDREN / (breadth * NARROW_CHILDREN))
+            if wide_children > 0:
+                wide = math.ceil(WIDE_STALL_CHILDREN / wide_children)
                 window = min(window, max(MIN_STALL_GENERATIONS, wide))
             rules.append(Stalled(window, self.stall_rtol))
         return rules
@@ -134,8 +134,8 @@ def run_ga(
         The best design, its objective, the trace and the counts.
     """
     ga = GeneticAlgorithm(problem.space.low, problem.space.high, params, rng)
-    breadth = children(params) / params.offspring if params.offspring else 1.0
-    rules = [*stop.rules(params.generations, breadth), *extra_rules]
+    wide_children = children(params) if is_wide(params) else 0
+    rules = [*stop.rules(params.generations, wide_children), *extra_rules]
     history: list[GenerationStats] = []
     start = clock()
     reason = None

@@ -80,7 +80,7 @@ class GAParams:
             GA with W > ``offspring`` is *wide*: W children per generation
             (:func:`children`), half of them the quadratic's (:func:`surrogate_children`),
             2W survivors (:func:`survivors`) and as many initial designs, a stall
-            window of as many children as the narrow GA's, and a polish that tries
+            window of 40 children (``StopRules.rules``), and a polish that tries
             several step lengths per round; so sequential rounds fall as W grows.
             W up to ``offspring`` (1 or 2 by default) is the narrow GA, unchanged;
             gaot mode ignores it.
@@ -129,6 +129,11 @@ def params_for(mode: str, **overrides: object) -> GAParams:
     return replace(DEFAULTS[mode], **overrides)
 
 
+def is_wide(params: GAParams) -> bool:
+    """A steady-state GA whose batch W exceeds its ``offspring`` (a wide generation)."""
+    return 0 < params.offspring < params.batch
+
+
 def children(params: GAParams) -> int:
     """Designs bred per generation: the population for a generational GA, else
     ``offspring`` or the batch width W, whichever is larger."""
@@ -145,21 +150,18 @@ def survivors(params: GAParams) -> int:
     batch (W > ``offspring``) WIDE_POPULATION x W if that is more: with W children
     and only ``population`` survivors, selection is so strong that the population
     settles in the first basin it finds (measured at W = 8)."""
-    if params.offspring == 0 or children(params) <= params.offspring:
+    if not is_wide(params):
         return params.population
-    return max(params.population, WIDE_POPULATION * children(params))
+    return max(params.population, WIDE_POPULATION * params.batch)
 
 
-def surrogate_children(params: GAParams, genes: int) -> int:
+def surrogate_children(params: GAParams) -> int:
     """How many of a generation's children the quadratic proposes: one in a narrow
-    batch (half its two children); in a wide one (W > ``offspring``) half the batch,
-    the minimiser and stencils around it (measured: docs/optimisation.md)."""
+    batch (half its two children); in a wide one half the batch, the minimiser and
+    stencils around it (measured: docs/optimisation.md)."""
     if not params.quadratic:
         return 0
-    width = children(params)
-    if width <= params.offspring:
-        return 1
-    return max(1, width // 2)
+    return params.batch // 2 if is_wide(params) else 1
 
 
 def default_population(mode: str, genes: int) -> int:
@@ -251,7 +253,7 @@ class GeneticAlgorithm:
         """The next designs to evaluate, (n, d): the initial population, then children."""
         if self.population is None:
             d = len(self.low)
-            n = max(survivors(self.params), children(self.params) if self.params.offspring else 0)
+            n = survivors(self.params)  # (a wide batch starts with 2W designs)
             self._pending = self.low + self.rng.random((n, d)) * (self.high - self.low)
         else:
             self._pending = self._offspring()
@@ -311,7 +313,7 @@ class GeneticAlgorithm:
             x[nonuniform] = op.nonuniform_mutation(
                 x[nonuniform], self.low, self.high, self.generation + 1, p.generations, p.b, rng
             )
-        proposals = self._quadratic_children(surrogate_children(p, len(self.low)))
+        proposals = self._quadratic_children(surrogate_children(p))
         # (a design already in the population would teach nothing)
         fresh = [q for q in proposals if not np.any(np.all(self.population == q, axis=1))]
         if fresh:

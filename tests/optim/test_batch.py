@@ -117,17 +117,17 @@ def test_a_wide_compass_search_lands_on_the_bound_in_fewer_rounds():
 def test_the_stall_window_counts_children_not_generations():
     rules = StopRules(stall_generations=12, stall_rtol=1e-5)
 
-    def window(breadth: float) -> int:
-        (stall,) = [r for r in rules.rules(100, breadth) if isinstance(r, Stalled)]
+    def window(children: int) -> int:
+        (stall,) = [r for r in rules.rules(100, children) if isinstance(r, Stalled)]
         return stall.generations
 
-    assert window(1.0) == 12
-    assert window(4.0) == 5  # 8 children a generation: 5 generations hold 40 children
-    assert window(16.0) == 2  # 32 children a generation: 2 generations hold 64
-    assert window(64.0) == 2  # never fewer than two generations
-    assert window(1.5) == 12  # nor more than the narrow GA's
+    assert window(0) == 12  # the narrow GA
+    assert window(8) == 5  # 8 children a generation: 5 generations hold 40 children
+    assert window(32) == 2  # 32 children a generation: 2 generations hold 64
+    assert window(128) == 2  # never fewer than two generations
+    assert window(3) == 12  # nor more than the narrow GA's
     narrow = dataclasses.replace(rules, stall_generations=2)
-    assert [r.generations for r in narrow.rules(100, 16.0) if isinstance(r, Stalled)] == [2]
+    assert [r.generations for r in narrow.rules(100, 32) if isinstance(r, Stalled)] == [2]
 
 
 def test_the_batch_is_the_executors_width_unless_fixed(tmp_path):
