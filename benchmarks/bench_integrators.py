@@ -7,7 +7,7 @@ the wall time of evaluating those designs packed, against the scenario's own set
 in the same run.
 
 Run: python benchmarks/bench_integrators.py [SCENARIO] [--steps 0.00025 0.0005 ...]
-     [--docs]
+     [--repeat 3] [--docs]
 """
 
 from __future__ import annotations
@@ -36,21 +36,37 @@ def designs_of(scen: config.Scenario) -> list[dict[str, float]]:
     return [*corners, {g.name: g.midpoint for g in genes}]
 
 
-def worst_error(scen: config.Scenario, designs: list[dict]) -> tuple[float, str, float]:
-    """(worst relative error, its metric, wall time of the evaluation in s)."""
-    with Evaluator(scen) as ev:
-        t0 = time.perf_counter()
-        sim = ev.evaluate(designs)
-        wall = time.perf_counter() - t0
+def errors_against_exact(
+    scen: config.Scenario, designs: list[dict], metrics: dict[str, np.ndarray]
+) -> dict[str, float]:
+    """Per metric (and the objective), the largest relative error of ``metrics`` (the
+    simulated designs') against the kind's exact linear solution; jerk left out for a
+    point-follower road (docs/design.md)."""
     params = [scen.parameters(d) for d in designs]
     kind = scen.kind
     exact = kind.ride_metrics(kind.exact(params, scen.road_input), params, body_freq=scen.body_freq)
     exact["objective"] = objective(exact, scen.objective)
-    errors = {
-        k: float(np.max(np.abs(sim.metrics[k] / exact[k] - 1.0)))
+    return {
+        k: float(np.max(np.abs(metrics[k] / exact[k] - 1.0)))
         for k in exact
         if not (k.endswith("_jerk") and not scen.road_envelope_m)
     }
+
+
+def worst_error(
+    scen: config.Scenario, designs: list[dict], repeat: int = 1
+) -> tuple[float, str, float]:
+    """(worst relative error, its metric, median wall time of ``repeat`` evaluations
+    after a warm-up one, in s)."""
+    with Evaluator(scen) as ev:
+        sim = ev.evaluate(designs)
+        walls = []
+        for _ in range(repeat):
+            t0 = time.perf_counter()
+            ev.evaluate(designs)
+            walls.append(time.perf_counter() - t0)
+        wall = float(np.median(walls))
+    errors = errors_against_exact(scen, designs, sim.metrics)
     worst = max(errors, key=errors.get)
     return errors[worst], worst, wall
 
@@ -61,6 +77,9 @@ def main() -> None:
     parser.add_argument(
         "--steps", type=float, nargs="+", default=[0.00025, 0.0005, 0.001, 0.002, 0.004]
     )
+    parser.add_argument(
+        "--repeat", type=int, default=3, help="timed evaluations per setting (median)"
+    )
     parser.add_argument("--docs", action="store_true", help="also write docs/performance.md")
     args = parser.parse_args()
     out = Report(
@@ -69,7 +88,7 @@ def main() -> None:
     )
     scen = config.load(args.scenario)
     designs = designs_of(scen)
-    _, _, reference_wall = worst_error(scen, designs)
+    _, _, reference_wall = worst_error(scen, designs, args.repeat)
     out.print(
         f"{scen.name}: {len(designs)} designs (corners and middle), scenario setting "
         f"{scen.simulation.integrator} at {scen.simulation.timestep_s * 1e3:g} ms: "
@@ -89,7 +108,7 @@ def main() -> None:
             if dt >= config.max_stable_timestep(trial):
                 out.print(f"{integrator:<13} {dt * 1e3:8.3g}  unstable for the stiffest design")
                 continue
-            error, metric, wall = worst_error(trial, designs)
+            error, metric, wall = worst_error(trial, designs, args.repeat)
             out.print(
                 f"{integrator:<13} {dt * 1e3:8.3g} {100 * error:14.3f} {metric:<34} "
                 f"{wall / reference_wall:7.2f}"

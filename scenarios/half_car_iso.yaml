@@ -23,8 +23,9 @@ road:
   spacing: 0.25                   # m
   seed: 8608
 speed: 25.0                       # m/s = 90 km/h
-simulation:
-  timestep: 0.00025               # s: 0.5 ms is 0.6 % off the exact solution here, 0.25 ms 0.3 %
+simulation:                       # RK4 replays the road's mean over each step: second order
+  integrator: rk4                 # (benchmarks/bench_integrators.py, docs/performance.md)
+  timestep: 0.00125               # s: 0.22 % off the exact solution at the bounds' corners
 design:                           # per axle; both axles' springs and dampers are free
   ks_f: [15000, 80000]            # N/m
   cs_f: [1000, 8000]              # N.s/m

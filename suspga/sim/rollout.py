@@ -107,6 +107,7 @@ class BatchSimulator:
         self._base = read_parameters(model, kind)
         # the road actuators' columns; any other actuator (a damper segment) gets none
         self._tyre_ids = [model.actuator(t.actuator).id for t in kind.tyres]
+        self._tyre_sensors = [_force_sensors(model, a) for a in self._tyre_ids]
 
     def __enter__(self) -> BatchSimulator:
         return self
@@ -226,7 +227,7 @@ class BatchSimulator:
             self._models.append(copy.copy(self.model))
         models = self._models[:n]
         x0, static_force, singular = self._equilibria(models, full)
-        ctrl = self._controls(full)
+        ctrl, offsets = self._controls(full)
         if self._buffers is None or self._buffers[0].shape[0] < n:
             # reused between calls: no page faults for fresh output arrays each generation
             self._buffers = (
@@ -246,6 +247,7 @@ class BatchSimulator:
             SINGULAR if i in singular else _failure(state[i], sensordata[i], self._clock)
             for i in range(n)
         ]
+        self._at_samples(sensordata[:, :, None, :], offsets, n)
         return sensordata, static_force, tuple(failure)
 
     def _record_packed(
@@ -277,7 +279,7 @@ class BatchSimulator:
                 packed_data.qvel[i * nv : (i + 1) * nv] = scratch.qvel
                 packed_data.act[i * na : (i + 1) * na] = scratch.act
             mujoco.mj_getState(model, packed_data, packed_x0[p], FULLPHYSICS)
-        ctrl = self._controls(padded)  # (npack * size or 1, nrecord, nu)
+        ctrl, offsets = self._controls(padded)  # (npack * size or 1, nrecord, nu)
         if ctrl.shape[0] == 1:
             ctrl = np.tile(ctrl[0], (1, size))[None]
         else:
@@ -298,6 +300,7 @@ class BatchSimulator:
         )
         # copy i's sensors are the i-th block of its pack's: a view, no copy
         layout = sensordata.reshape(npack, self.nrecord, size, single.nsensordata)
+        self._at_samples(layout, offsets, n)
         failure: list[str | None] = [None] * n
         again = []
         for p in range(npack):
@@ -335,12 +338,22 @@ class BatchSimulator:
             models.append(copy.copy(models[0]))
         return models[:npack], datas
 
-    def _controls(self, full: Sequence[Mapping[str, float]]) -> np.ndarray:
-        """Controls (n or 1, nstep + 1, nu) that replay the road under every tyre,
-        ctrl = kt*zg + ct*d(zg)/dt (N), and 0 for any other actuator (a damper
-        segment's force does not depend on it); the extra step beyond the road
-        holds the last."""
-        columns = []
+    def _controls(self, full: Sequence[Mapping[str, float]]) -> tuple[np.ndarray, list[np.ndarray]]:
+        """Controls (n or 1, nstep + 1, nu) that replay the road under every tyre, and
+        per tyre the difference (n or 1, nstep + 1) between its control and the road's
+        sample at the step's start (zero unless the step mean is replayed).
+
+        A tyre's control is kt*zg + ct*d(zg)/dt (N), 0 for any other actuator (a damper
+        segment's force does not depend on it); the extra step beyond the road holds
+        the last. The Euler family applies the force at the step's start, which centres
+        the step's velocity change on the sample (a symplectic step), so it gets the
+        sample. RK4 holds one control through all four stages of the step, so it gets
+        the mean of the sampled input over the step, (u_k + u_k+1)/2, the input that
+        ``linear_run`` integrates exactly: with the sample the response lags half a
+        step, an error first order in dt (docs/design.md, "The road between samples").
+        """
+        step_mean = self.model.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4
+        columns, offsets = [], []
         for tyre in self.kind.tyres:
             rows = {(d[tyre.kt], d[tyre.ct], tyre.behind(d)) for d in full}
             shared = len(rows) == 1  # one row for all: the rollout broadcasts it
@@ -354,14 +367,36 @@ class BatchSimulator:
                 road = self._road_at(behind, tyre.track)
                 column[i, :-1] = kt * road.elevation_m + ct * road.velocity_mps
             column[:, -1] = column[:, -2]
+            offset = np.zeros_like(column)
+            if step_mean:
+                offset[:, :-2] = 0.5 * (column[:, 1:-1] - column[:, :-2])
+                column = column + offset
             columns.append(column)
+            offsets.append(offset)
         rows = max(len(c) for c in columns)
         if self.model.nu == len(columns):  # tyres only, in actuator order
-            return np.stack([np.broadcast_to(c, (rows, self.nrecord)) for c in columns], axis=-1)
+            ctrl = np.stack([np.broadcast_to(c, (rows, self.nrecord)) for c in columns], axis=-1)
+            return ctrl, offsets
         ctrl = np.zeros((rows, self.nrecord, self.model.nu))
         for a, column in zip(self._tyre_ids, columns, strict=True):
             ctrl[:, :, a] = column
-        return ctrl
+        return ctrl, offsets
+
+    def _at_samples(self, layout: np.ndarray, offsets: list[np.ndarray], n: int) -> None:
+        """Re-references the tyres' force sensors of ``layout`` (npack, nstep + 1, size,
+        nsensordata), in place, from the control the step used to the road's sample:
+        the sensors read the forces at the step's start, where a tyre's force is its
+        force at the sample plus its gain times the control's offset. A force at a
+        bound of its ``forcerange`` (a lifted tyre's 0) is kept as it is."""
+        size = layout.shape[2]
+        for (columns, gain, lo, hi), offset in zip(self._tyre_sensors, offsets, strict=True):
+            if not offset.any():
+                continue
+            for r in range(n):
+                force = layout[r // size, :, r % size, columns]  # (nsensor, nstep + 1)
+                inside = (force > lo) & (force < hi)
+                shifted = np.clip(force - gain * offset[r % len(offset)], lo, hi)
+                layout[r // size, :, r % size, columns] = np.where(inside, shifted, force)
 
     def _road_at(self, behind_m: float, track: str | None) -> RoadInput:
         key = (behind_m, track)
@@ -390,6 +425,20 @@ def _failure(state: np.ndarray, sensordata: np.ndarray, expected_time: np.ndarra
     if first == len(time):
         return None
     return f"diverged at t={first * expected_time[0]:.4f} s (simulation reset or non-finite state)"
+
+
+def _force_sensors(model: mujoco.MjModel, actuator: int) -> tuple[list[int], float, float, float]:
+    """The columns of the ``actuatorfrc`` sensors of one actuator, its control gain and
+    its force range (-inf, inf when not force-limited)."""
+    columns = [
+        int(model.sensor_adr[s])
+        for s in range(model.nsensor)
+        if model.sensor_type[s] == mujoco.mjtSensor.mjSENS_ACTUATORFRC
+        and model.sensor_objid[s] == actuator
+    ]
+    limited = bool(model.actuator_forcelimited[actuator])  # compiled: 0 or 1
+    lo, hi = model.actuator_forcerange[actuator] if limited else (-np.inf, np.inf)
+    return columns, float(model.actuator_gainprm[actuator, 0]), float(lo), float(hi)
 
 
 def _sensor_slice(model: mujoco.MjModel, name: str) -> slice:

@@ -62,6 +62,24 @@ def test_rough_road_metrics_match_exact_half_car():
     assert not bad, f"relative errors above 0.5 %: {bad}"
 
 
+def test_rk4_on_the_step_mean_of_the_road_is_second_order():
+    # the rough road above under RK4, which replays the road's mean over each step
+    # (sim.rollout): halving dt quarters the worst error (the held sample halves it),
+    # the tyre loads read at the samples included
+    worst = {}
+    for timestep in (0.002, 0.001):
+        data = half_mapping(
+            road={"kind": "iso8608", "class": "B", "length": 200.0, "spacing": 0.1, "seed": 7},
+            simulation={"timestep": timestep, "integrator": "rk4"},
+        )
+        errors = worst_against_exact(config.from_mapping(data), HALF_SPREAD)
+        worst[timestep] = {k: v for k, v in errors.items() if not k.endswith("_jerk")}
+    bad = {k: v for k, v in worst[0.001].items() if v > TOL}
+    assert not bad, f"relative errors above 0.5 % at 1 ms: {bad}"
+    coarse, fine = max(worst[0.002].values()), max(worst[0.001].values())
+    assert coarse / fine > 3.0, (coarse, fine)
+
+
 def test_rear_wheel_replays_the_front_road_delayed():
     scen = config.from_mapping(half_mapping())
     p = scen.parameters()
