@@ -13,6 +13,7 @@ import xml.etree.ElementTree as ET
 from collections.abc import Mapping
 
 import mujoco
+import numpy as np
 
 from suspga.config.scenario import Scenario
 from suspga.errors import InputError
@@ -184,12 +185,16 @@ def build_pack(scen: Scenario, copies: int) -> mujoco.MjModel:
     trajectory is the one it has alone, to the bit (tested), while MuJoCo's fixed cost
     per step is paid once for all of them. Each copy's joints, actuators and sensors
     form a block of the packed model's arrays in the single model's order (copy i's
-    ``qpos`` at ``i*nq``...); :func:`pack_layout_holds` checks that this holds.
+    ``qpos`` at ``i*nq``...); :func:`pack_layout_holds` checks that this holds. The
+    copies leave out the geoms when nothing depends on them (:func:`geoms_are_visual`):
+    a pack only simulates (the viewer's scene is the single model's), and placing the
+    geoms' frames is the largest cost in its kinematics after the bodies'.
 
     Raises:
         InputError: the MJCF does not compile (``vehicle.model``).
     """
     single = build_model(scen)
+    visual = geoms_are_visual(scen, single)
     try:
         parent = mujoco.MjSpec()
         first = vehicle_spec(scen)
@@ -197,6 +202,8 @@ def build_pack(scen: Scenario, copies: int) -> mujoco.MjModel:
             setattr(parent.option, field, getattr(first.option, field))
         for i in range(copies):
             child = vehicle_spec(scen)
+            if visual:
+                _delete_geoms(child)
             parent.attach(child, prefix=copy_prefix(i), frame=parent.worldbody.add_frame())
         packed = parent.compile()
     except ValueError as exc:
@@ -209,6 +216,28 @@ def build_pack(scen: Scenario, copies: int) -> mujoco.MjModel:
     packed.opt.integrator = single.opt.integrator
     write_copies(packed, scen.kind, {copy_prefix(i): scen.parameters() for i in range(copies)})
     return packed
+
+
+def geoms_are_visual(scen: Scenario, single: mujoco.MjModel | None = None) -> bool:
+    """Whether the vehicle's geoms only draw it: with contacts disabled, no element
+    referring to a geom, and every body's mass and inertia the same without them
+    (explicit ``inertial`` elements), leaving them out changes no trajectory."""
+    single = single or build_model(scen)
+    if not single.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_CONTACT:
+        return False
+    whole, spec = vehicle_spec(scen).compile(), vehicle_spec(scen)
+    _delete_geoms(spec)
+    try:
+        bare = spec.compile()
+    except ValueError:  # a sensor or another element names a geom
+        return False
+    same = ("body_mass", "body_inertia", "body_ipos", "body_iquat", "sensor_adr", "qpos0")
+    return all(np.array_equal(getattr(bare, f), getattr(whole, f)) for f in same)
+
+
+def _delete_geoms(spec: mujoco.MjSpec) -> None:
+    for geom in list(spec.geoms):
+        spec.delete(geom)
 
 
 def pack_layout_holds(single: mujoco.MjModel, packed: mujoco.MjModel, copies: int) -> bool:

@@ -12,7 +12,13 @@ import pytest
 from suspga import config
 from suspga.config.scenario import SimulationSpec
 from suspga.sim.evaluation import Evaluator
-from suspga.sim.model import build_model, build_pack, copy_prefix, pack_layout_holds
+from suspga.sim.model import (
+    build_model,
+    build_pack,
+    copy_prefix,
+    geoms_are_visual,
+    pack_layout_holds,
+)
 from suspga.sim.rollout import BatchSimulator
 from tests.conftest import HALF_SPREAD, SPREAD, half_mapping, sine_mapping
 
@@ -133,3 +139,26 @@ def test_the_automatic_pack_keeps_every_thread_busy():
         assert sim.pack_size_for(2) == 1  # two packs of one: both threads work
         assert sim.pack_size_for(8) == 4
         assert sim.pack_size_for(10_000) == sim.max_pack == 100
+
+
+def test_a_pack_leaves_out_the_geoms_only_when_nothing_depends_on_them():
+    scen, designs = SCENARIOS["quarter car"]
+    assert geoms_are_visual(scen) and build_pack(scen, 3).ngeom == 0
+    # a user's MJCF whose sprung body takes its mass and inertia from its shell geom
+    xml = scen.mjcf_xml.replace(
+        '<inertial pos="0 0 0" mass="1500" diaginertia="100 100 100"/>', ""
+    ).replace('<geom name="body_shell" class="body_shell"/>', '<geom name="body_shell" '
+              'class="body_shell" mass="1500"/>')  # fmt: skip
+    assert xml != scen.mjcf_xml
+    user = dataclasses.replace(scen, mjcf_xml=xml)
+    assert not geoms_are_visual(user)
+    single, packed = build_model(user), build_pack(user, 3)
+    assert packed.ngeom == 3 * single.ngeom
+    assert not np.array_equal(single.body_inertia, build_model(scen).body_inertia)
+    params = [user.parameters(d) for d in designs[:3]]
+    with Evaluator(user) as ev:
+        sim = ev.simulator
+        packed_data = sim.record(params)[0].copy()
+        sim.pack_size = 1
+        alone, _, _ = sim.record(params)
+    np.testing.assert_array_equal(packed_data, alone)
