@@ -349,8 +349,9 @@ class BatchSimulator:
         the step's velocity change on the sample (a symplectic step), so it gets the
         sample. RK4 holds one control through all four stages of the step, so it gets
         the mean of the sampled input over the step, (u_k + u_k+1)/2, the input that
-        ``linear_run`` integrates exactly: with the sample the response lags half a
-        step, an error first order in dt (docs/design.md, "The road between samples").
+        ``linear_run`` integrates exactly (the last step's with the input extrapolated
+        linearly): with the sample the response lags half a step, an error first order
+        in dt (docs/design.md, "The road between samples").
         """
         step_mean = self.model.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4
         columns, offsets = [], []
@@ -370,6 +371,8 @@ class BatchSimulator:
             offset = np.zeros_like(column)
             if step_mean:
                 offset[:, :-2] = 0.5 * (column[:, 1:-1] - column[:, :-2])
+                if self.nrecord > 2:  # the road's last step: its input extrapolated
+                    offset[:, -2] = offset[:, -3]
                 column = column + offset
             columns.append(column)
             offsets.append(offset)
