@@ -194,7 +194,7 @@ def build_pack(scen: Scenario, copies: int) -> mujoco.MjModel:
         InputError: the MJCF does not compile (``vehicle.model``).
     """
     single = build_model(scen)
-    visual = geoms_are_visual(scen, single)
+    visual = geoms_are_visual(scen)
     try:
         parent = mujoco.MjSpec()
         first = vehicle_spec(scen)
@@ -218,14 +218,13 @@ def build_pack(scen: Scenario, copies: int) -> mujoco.MjModel:
     return packed
 
 
-def geoms_are_visual(scen: Scenario, single: mujoco.MjModel | None = None) -> bool:
+def geoms_are_visual(scen: Scenario) -> bool:
     """Whether the vehicle's geoms only draw it: with contacts disabled, no element
     referring to a geom, and every body's mass and inertia the same without them
     (explicit ``inertial`` elements), leaving them out changes no trajectory."""
-    single = single or build_model(scen)
-    if not single.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_CONTACT:
-        return False
     whole, spec = vehicle_spec(scen).compile(), vehicle_spec(scen)
+    if not whole.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_CONTACT:
+        return False
     _delete_geoms(spec)
     try:
         bare = spec.compile()

@@ -338,10 +338,12 @@ class BatchSimulator:
             models.append(copy.copy(models[0]))
         return models[:npack], datas
 
-    def _controls(self, full: Sequence[Mapping[str, float]]) -> tuple[np.ndarray, list[np.ndarray]]:
+    def _controls(
+        self, full: Sequence[Mapping[str, float]]
+    ) -> tuple[np.ndarray, list[np.ndarray] | None]:
         """Controls (n or 1, nstep + 1, nu) that replay the road under every tyre, and
         per tyre the difference (n or 1, nstep + 1) between its control and the road's
-        sample at the step's start (zero unless the step mean is replayed).
+        sample at the step's start (None when the controls are the samples).
 
         A tyre's control is kt*zg + ct*d(zg)/dt (N), 0 for any other actuator (a damper
         segment's force does not depend on it); the extra step beyond the road holds
@@ -368,33 +370,33 @@ class BatchSimulator:
                 road = self._road_at(behind, tyre.track)
                 column[i, :-1] = kt * road.elevation_m + ct * road.velocity_mps
             column[:, -1] = column[:, -2]
-            offset = np.zeros_like(column)
             if step_mean:
+                offset = np.zeros_like(column)
                 offset[:, :-2] = 0.5 * (column[:, 1:-1] - column[:, :-2])
                 if self.nrecord > 2:  # the road's last step: its input extrapolated
                     offset[:, -2] = offset[:, -3]
                 column = column + offset
+                offsets.append(offset)
             columns.append(column)
-            offsets.append(offset)
         rows = max(len(c) for c in columns)
         if self.model.nu == len(columns):  # tyres only, in actuator order
             ctrl = np.stack([np.broadcast_to(c, (rows, self.nrecord)) for c in columns], axis=-1)
-            return ctrl, offsets
-        ctrl = np.zeros((rows, self.nrecord, self.model.nu))
-        for a, column in zip(self._tyre_ids, columns, strict=True):
-            ctrl[:, :, a] = column
-        return ctrl, offsets
+        else:
+            ctrl = np.zeros((rows, self.nrecord, self.model.nu))
+            for a, column in zip(self._tyre_ids, columns, strict=True):
+                ctrl[:, :, a] = column
+        return ctrl, offsets if step_mean else None
 
-    def _at_samples(self, layout: np.ndarray, offsets: list[np.ndarray], n: int) -> None:
+    def _at_samples(self, layout: np.ndarray, offsets: list[np.ndarray] | None, n: int) -> None:
         """Re-references the tyres' force sensors of ``layout`` (npack, nstep + 1, size,
         nsensordata), in place, from the control the step used to the road's sample:
         the sensors read the forces at the step's start, where a tyre's force is its
         force at the sample plus its gain times the control's offset. A force at a
         bound of its ``forcerange`` (a lifted tyre's 0) is kept as it is."""
+        if offsets is None:
+            return
         size = layout.shape[2]
         for (columns, gain, lo, hi), offset in zip(self._tyre_sensors, offsets, strict=True):
-            if not offset.any():
-                continue
             for r in range(n):
                 force = layout[r // size, :, r % size, columns]  # (nsensor, nstep + 1)
                 inside = (force > lo) & (force < hi)
