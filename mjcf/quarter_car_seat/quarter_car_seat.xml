@@ -82,7 +82,7 @@
     <framelinvel name="body_vel" objtype="site" objname="body_imu"/>
     <jointpos name="wheel_pos" joint="wheel_hop"/>
     <jointpos name="susp_travel" joint="suspension"/>
-    <subtreelinvel name="car_vel" body="unsprung"/>
+    <jointvel name="wheel_vel" joint="wheel_hop"/>
     <framepos name="seat_pos" objtype="site" objname="seat_imu"/>
     <framelinvel name="seat_vel" objtype="site" objname="seat_imu"/>
     <jointpos name="seat_travel" joint="cushion"/>

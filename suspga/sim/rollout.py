@@ -140,7 +140,8 @@ class BatchSimulator:
 
     def simulate_chunk(self, designs: Sequence[Mapping[str, float]]) -> Responses:
         """Simulates up to :attr:`chunk` designs in one threaded rollout."""
-        sensordata, static_force, failure = self._record(designs)
+        full = self._completed(designs)
+        sensordata, static_force, failure = self._record(full)
         return self.kind.extract(
             Readout(
                 time_s=self.road.time_s,
@@ -148,7 +149,7 @@ class BatchSimulator:
                 sensordata=sensordata,
                 slices=self._slices,
                 static_force_n=static_force,
-                gravity_mps2=abs(float(self.model.opt.gravity[2])),
+                parameters=full,
                 failure=failure,
             )
         )
@@ -174,20 +175,25 @@ class BatchSimulator:
             ntyre) in N, and per design ``None`` or why its rollout is unusable. The
             sensordata may be a view of a buffer that the next call overwrites.
         """
-        packed, static_force, failure = self._record(designs)
+        packed, static_force, failure = self._record(self._completed(designs))
         npack, nrecord, size, nsensor = packed.shape
         per_design = packed.transpose(0, 2, 1, 3).reshape(npack * size, nrecord, nsensor)
         return per_design[: len(designs)], static_force, failure
 
+    def _completed(self, designs: Sequence[Mapping[str, float]]) -> list[dict[str, float]]:
+        """Each design's every parameter: the names it does not give at the base
+        model's values."""
+        if len(designs) > self.chunk:
+            raise ValueError(f"{len(designs)} designs exceed the chunk size {self.chunk}")
+        return [{**self._base, **values} for values in designs]
+
     def _record(
-        self, designs: Sequence[Mapping[str, float]]
+        self, full: Sequence[Mapping[str, float]]
     ) -> tuple[np.ndarray, np.ndarray, tuple[str | None, ...]]:
-        """As :meth:`record`, with the sensordata as the rollout left it: (npack,
-        nstep + 1, size, nsensordata), designs in packs of ``size`` (``Readout``)."""
-        n = len(designs)
-        if n > self.chunk:
-            raise ValueError(f"{n} designs exceed the chunk size {self.chunk}")
-        full = [{**self._base, **values} for values in designs]
+        """As :meth:`record`, for completed designs (:meth:`_completed`), with the
+        sensordata as the rollout left it: (npack, nstep + 1, size, nsensordata),
+        designs in packs of ``size`` (``Readout``)."""
+        n = len(full)
         pack = self.pack_size_for(n)
         if pack == 1:
             sensordata, static_force, failure = self._record_unpacked(full)

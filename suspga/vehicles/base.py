@@ -151,7 +151,7 @@ class Readout:
             pack's padding copies beyond the n designs are ignored.
         slices: sensor name -> its columns in one vehicle's ``nsensordata``.
         static_force_n: (n, ntyre) static tyre loads, N.
-        gravity_mps2: |g|, m/s^2.
+        parameters: per design, its every parameter (``Kind.parameters``), n designs.
         failure: per design, ``None`` or why its rollout is not usable; n designs.
     """
 
@@ -160,7 +160,7 @@ class Readout:
     sensordata: np.ndarray
     slices: Mapping[str, slice]
     static_force_n: np.ndarray
-    gravity_mps2: float
+    parameters: Sequence[Mapping[str, float]]
     failure: tuple[str | None, ...]
 
     def _per_design(self, x: np.ndarray) -> np.ndarray:
@@ -174,6 +174,10 @@ class Readout:
     def value(self, sensor: str, axis: int = 0) -> np.ndarray:
         """One sensor component at the nstep sample times, (n, nstep)."""
         return self._per_design(self.sensordata[:, :-1, :, self.slices[sensor]][..., axis])
+
+    def column(self, parameter: str) -> np.ndarray:
+        """One parameter of every design as a column, (n, 1)."""
+        return np.array([[p[parameter]] for p in self.parameters])
 
     def change(self, sensor: str, axis: int = 0) -> np.ndarray:
         """A component measured from its value at t = 0 (static equilibrium), (n, nstep)."""

@@ -115,23 +115,28 @@ class QuarterCarResponses(BatchRows):
 
 def extract(r: Readout) -> QuarterCarResponses:
     """Responses from the MJCF's sensors (``body_pos``, ``body_vel``, ``wheel_pos``,
-    ``susp_travel``, ``car_vel``)."""
-    static = r.static_force_n[:, 0]
-    # Newton for the whole car: the one tyre carries its weight, static/g is its mass,
-    # and the tyre's dynamic force accelerates the car's centre of mass
-    mass = static / r.gravity_mps2
+    ``susp_travel``, ``wheel_vel``)."""
+    body_accel = r.rate("body_vel", 2)
     return QuarterCarResponses(
         time_s=r.time_s,
         timestep_s=r.timestep_s,
         body_disp_m=r.change("body_pos", 2),
         wheel_disp_m=r.change("wheel_pos"),
-        body_accel_mps2=r.rate("body_vel", 2),
+        body_accel_mps2=body_accel,
         susp_travel_m=r.change("susp_travel"),
-        tire_force_n=mass[:, None] * r.rate("car_vel", 2),
-        static_tire_force_n=static,
+        tire_force_n=dynamic_tire_force(r, body_accel),
+        static_tire_force_n=r.static_force_n[:, 0],
         failure=r.failure,
         **sensor_fields(r, CORNERS),
     )
+
+
+def dynamic_tire_force(r: Readout, body_accel_mps2: np.ndarray) -> np.ndarray:
+    """The tyre's force beyond its static load, (n, nstep) in N, by Newton for the whole
+    car: the change of its momentum over each step, body and wheel (``ms``, ``mus``)
+    each at the acceleration its velocity sensor's change gives (``Readout.rate``,
+    centred as the body's acceleration is), the same impulse the integrator applied."""
+    return r.column("ms") * body_accel_mps2 + r.column("mus") * r.rate("wheel_vel")
 
 
 def corner_responses(r: QuarterCarResponses) -> tuple[np.ndarray, ...]:
@@ -319,7 +324,7 @@ KIND = Kind(
         "actuator": ("tire",),
         "body": ("sprung", "unsprung"),
     },
-    sensors=("body_pos", "body_vel", "wheel_pos", "susp_travel", "car_vel"),
+    sensors=("body_pos", "body_vel", "wheel_pos", "susp_travel", "wheel_vel"),
     metrics=METRICS,
     extract=extract,
     ride_metrics=ride_metrics,

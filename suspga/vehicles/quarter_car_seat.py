@@ -92,20 +92,20 @@ class SeatCarResponses(BatchRows):
 
 def extract(r: Readout) -> SeatCarResponses:
     """Responses from the MJCF's sensors."""
-    static = r.static_force_n[:, 0]
-    mass = static / r.gravity_mps2  # the whole car, seat included (Newton, as the quarter car)
+    body_accel, seat_accel = r.rate("body_vel", 2), r.rate("seat_vel", 2)
     return SeatCarResponses(
         time_s=r.time_s,
         timestep_s=r.timestep_s,
         body_disp_m=r.change("body_pos", 2),
         wheel_disp_m=r.change("wheel_pos"),
         seat_disp_m=r.change("seat_pos", 2),
-        body_accel_mps2=r.rate("body_vel", 2),
-        seat_accel_mps2=r.rate("seat_vel", 2),
+        body_accel_mps2=body_accel,
+        seat_accel_mps2=seat_accel,
         susp_travel_m=r.change("susp_travel"),
         seat_travel_m=r.change("seat_travel"),
-        tire_force_n=mass[:, None] * r.rate("car_vel", 2),
-        static_tire_force_n=static,
+        # the quarter car's momentum, and the seat's
+        tire_force_n=qc.dynamic_tire_force(r, body_accel) + r.column("m_seat") * seat_accel,
+        static_tire_force_n=r.static_force_n[:, 0],
         failure=r.failure,
     )
 
