@@ -241,9 +241,12 @@ def pack_sweep(args, out: Report) -> None:
             nthread=1,
             packer=lambda size: build_pack(scen, size),
             pack_size=p,
+            max_batch_bytes=1 << 31,  # all 200 designs in one chunk: a pack of 200 is one
         )
         for p in sizes
     }
+    if any(sim.chunk < len(params) for sim in sims.values()):
+        raise SystemExit("pack sweep: 200 designs do not fit in one chunk")
     for sim in sims.values():  # the first call allocates each pack size's buffers
         list(sim.simulate(params))
     times = {p: [] for p in sizes}
