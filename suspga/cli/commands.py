@@ -255,7 +255,7 @@ def _resume_settings(
             )
         # a log written before the final polish (or wide batches) ran without it
         params = GAParams(**{"polish": False, "batch": 1, **settings["ga"]})
-        stop = StopRules(**settings["stop"])
+        stop = StopRules(**{"model_rtol": 0.0, **settings["stop"]})
         seed = int(record.metadata["seed"])
         scen_path = Path(record.metadata["scenario_file"])
     except (KeyError, TypeError, ValueError) as exc:

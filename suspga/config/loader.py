@@ -613,6 +613,7 @@ GA_KEYS = {
     "mode", "population", "generations", "seed", "q", "crossover_rate", "heuristic_share",
     "mutation_rate", "boundary_share", "uniform_share", "b", "elite", "offspring",
     "quadratic", "polish", "batch", "converge_rtol", "stall_generations", "stall_rtol",
+    "model_rtol",
 }  # fmt: skip
 
 
@@ -673,6 +674,7 @@ def _ga(data: Any, file: str, genes: int) -> GASpec:
             r, "stall_generations", defaults.stall_generations, minimum=0, maximum=MAX_GENERATIONS
         ),
         stall_rtol=r.number("stall_rtol", defaults.stall_rtol, minimum=0.0),
+        model_rtol=r.number("model_rtol", defaults.model_rtol, minimum=0.0),
     )
     seed = _whole(r, "seed", 0, minimum=0, maximum=2**63 - 1)
     return GASpec(params=params, seed=seed, stop=stop)

@@ -36,11 +36,18 @@ class StopRules:
         converge_rtol: the report's convergence test, tol = rtol * |best|; 0 disables.
         stall_generations: stop after this many generations without improvement; 0 disables.
         stall_rtol: what counts as improvement, relative to |best|.
+        model_rtol: stop when the quadratic fit to the population
+            (``GeneticAlgorithm.quadratic``) reproduces every fitted design and
+            predicts no gain over the best, both within model_rtol * |best|
+            (``QuadraticFit.confirms``): the population has converged on a smooth
+            minimum and the stall window would only confirm it; the polish then
+            checks at its finest step only. 0 disables.
     """
 
     converge_rtol: float = 0.0
     stall_generations: int = 10
     stall_rtol: float = 1e-5
+    model_rtol: float = 0.0
 
     def rules(self, max_generations: int, wide_children: int = 0) -> list[StopRule]:
         """The rules for a run of ``max_generations``.
@@ -69,14 +76,14 @@ class StopRules:
 # (docs/optimisation.md has the measurements)
 STOP_DEFAULTS = {
     "gaot": StopRules(converge_rtol=1e-3, stall_generations=0),
-    "suspga": StopRules(converge_rtol=0.0, stall_generations=12),
+    "suspga": StopRules(converge_rtol=0.0, stall_generations=12, model_rtol=1e-5),
 }
 
 
 POLISH_STEP, POLISH_MIN_STEP = 0.02, 0.001  # of each gene's range (GAParams.polish)
 POLISH_DIAGONALS = True  # the polish also steps across gene pairs (compass_search)
 # a run the user or a budget cut short ends where it stopped, unpolished
-POLISHED_STOPS = ("stalled", "converged", "max_generations")
+POLISHED_STOPS = ("stalled", "converged", "model_converged", "max_generations")
 
 
 @dataclass(frozen=True)
@@ -144,8 +151,10 @@ def run_ga(
         ga.restore(state)
         history = list(previous)
         start -= history[-1].elapsed_s
-        # a run that ended in its polish stopped on the generation before it
-        reason = first_reason(rules, history[:-1] if history[-1].polish else history)
+        if history[-1].polish:  # it ended: a rule stopped the generation before its polish
+            reason = first_reason(rules, history[:-1]) or "model_converged"
+        else:
+            reason = first_reason(rules, history) or _model_converged(ga, stop.model_rtol)
 
     def record(polish: bool = False) -> None:
         """Appends the generation just made to the history and reports it."""
@@ -169,7 +178,7 @@ def run_ga(
         x = ga.ask()
         ga.tell(problem(x))
         record()
-        reason = first_reason(rules, history)
+        reason = first_reason(rules, history) or _model_converged(ga, stop.model_rtol)
     best_x, best_f = ga.best
     polished = bool(history) and history[-1].polish
     if params.polish and reason in POLISHED_STOPS and np.isfinite(best_f) and not polished:
@@ -178,7 +187,7 @@ def run_ga(
             problem,
             best_x,
             best_f,
-            step=POLISH_STEP,
+            step=POLISH_MIN_STEP if reason == "model_converged" else POLISH_STEP,
             min_step=POLISH_MIN_STEP,
             width=max(1, params.batch),
             diagonals=POLISH_DIAGONALS,
@@ -196,3 +205,11 @@ def run_ga(
         batch=params.batch,
         wall_s=clock() - start,
     )
+
+
+def _model_converged(ga: GeneticAlgorithm, rtol: float) -> str | None:
+    """``"model_converged"`` when the quadratic fit confirms the best (StopRules.model_rtol)."""
+    if rtol <= 0 or not ga.params.quadratic:
+        return None
+    fit = ga.quadratic()
+    return "model_converged" if fit is not None and fit.confirms(rtol) else None

@@ -37,7 +37,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from suspga.optim import operators as op
-from suspga.optim.surrogate import first_distinct, n_coefficients, quadratic_minimum
+from suspga.optim.surrogate import QuadraticFit, first_distinct, n_coefficients, quadratic_fit
 
 MODES = ("gaot", "suspga")
 STENCIL = 0.1  # a wide batch's stencil radius around the quadratic's minimiser, of the spread
@@ -213,7 +213,15 @@ class GeneticAlgorithm:
         self.population: np.ndarray | None = None  # (n, d), evaluated
         self.objective: np.ndarray | None = None  # (n,)
         self._pending: np.ndarray | None = None
-        self._fit: tuple[bytes, np.ndarray | None] | None = None  # last fit, by its input
+        self._fit: tuple[bytes, QuadraticFit | None] | None = None  # last fit, by its input
+
+    def quadratic(self) -> QuadraticFit | None:
+        """The quadratic fit to the current population (:mod:`suspga.optim.surrogate`),
+        computed once per population; None with too few distinct designs."""
+        key = self.population.tobytes() + self.objective.tobytes()
+        if self._fit is None or self._fit[0] != key:
+            self._fit = (key, quadratic_fit(self.population, self.objective, self.low, self.high))
+        return self._fit[1]
 
     @property
     def best(self) -> tuple[np.ndarray, float]:
@@ -328,13 +336,10 @@ class GeneticAlgorithm:
         since the last generation gets them without a refit."""
         if count == 0:
             return []
-        key = self.population.tobytes() + self.objective.tobytes()
-        if self._fit is None or self._fit[0] != key:
-            proposal = quadratic_minimum(self.population, self.objective, self.low, self.high)
-            self._fit = (key, proposal)
-        proposal = self._fit[1]
-        if proposal is None:
+        fit = self.quadratic()
+        if fit is None:
             return []
+        proposal = fit.minimiser
         out = [proposal.copy()]
         spread = np.ptp(self.population, axis=0)
         radius = STENCIL

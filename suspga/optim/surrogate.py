@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import functools
 import itertools
+from dataclasses import dataclass
 
 import numpy as np
 from scipy import optimize
@@ -60,10 +61,43 @@ def _features(u: np.ndarray) -> np.ndarray:
     return np.hstack([np.ones((len(u), 1)), u, u[:, i] * u[:, j]])
 
 
+@dataclass(frozen=True)
+class QuadraticFit:
+    """A least-squares quadratic through the best distinct designs (:func:`quadratic_fit`).
+
+    Attributes:
+        minimiser: (d,) its trust-region minimiser, inside the bounds.
+        predicted: the quadratic's value there, objective units.
+        best: the lowest objective among the fitted designs.
+        residual: the largest |f - q| over the fitted designs, objective units.
+    """
+
+    minimiser: np.ndarray
+    predicted: float
+    best: float
+    residual: float
+
+    def confirms(self, rtol: float) -> bool:
+        """Whether the fit is exact and predicts no gain, both within rtol * |best|:
+        the best design is the model's own minimum over its trust region."""
+        tol = rtol * abs(self.best)
+        return self.residual <= tol and self.best - self.predicted <= tol
+
+
 def quadratic_minimum(
     x: np.ndarray, f: np.ndarray, low: np.ndarray, high: np.ndarray
 ) -> np.ndarray | None:
-    """The trust-region minimiser of the least-squares quadratic through the best of (x, f).
+    """The trust-region minimiser of the least-squares quadratic through the best of (x, f),
+    (d,) inside the bounds; None when fewer than n_coefficients(d) + 2 distinct finite
+    points are available (:func:`quadratic_fit`)."""
+    fit = quadratic_fit(x, f, low, high)
+    return None if fit is None else fit.minimiser
+
+
+def quadratic_fit(
+    x: np.ndarray, f: np.ndarray, low: np.ndarray, high: np.ndarray
+) -> QuadraticFit | None:
+    """The least-squares quadratic through the best of (x, f) and its trust-region minimum.
 
     Args:
         x: (n, d) designs.
@@ -72,8 +106,8 @@ def quadratic_minimum(
         high: (d,) upper bounds.
 
     Returns:
-        (d,) the proposed design, inside the bounds; None when fewer than
-        n_coefficients(d) + 2 distinct finite points are available.
+        The fit; None when fewer than n_coefficients(d) + 2 distinct finite points are
+        available.
     """
     low, high = np.asarray(low, float), np.asarray(high, float)
     d = x.shape[1]
@@ -86,7 +120,9 @@ def quadratic_minimum(
         return None
     u, fv = (xs[best] - low) / (high - low), fs[best]
     scale = max(float(np.ptp(fv)), 1e-300)
-    coef, *_ = np.linalg.lstsq(_features(u), (fv - fv[0]) / scale, rcond=None)
+    features = _features(u)
+    coef, *_ = np.linalg.lstsq(features, (fv - fv[0]) / scale, rcond=None)
+    residual = float(np.max(np.abs(features @ coef - (fv - fv[0]) / scale))) * scale
     g = coef[1 : 1 + d]
     h = np.zeros((d, d))
     i, j = _upper(d)
@@ -95,7 +131,9 @@ def quadratic_minimum(
     span = u.max(axis=0) - u.min(axis=0)
     lo = np.maximum(u.min(axis=0) - TRUST_MARGIN * span, 0.0)
     hi = np.minimum(u.max(axis=0) + TRUST_MARGIN * span, 1.0)
-    return low + box_quadratic_minimum(g, h, lo, hi) * (high - low)
+    v = box_quadratic_minimum(g, h, lo, hi)
+    predicted = float(fv[0] + scale * (coef[0] + g @ v + 0.5 * v @ h @ v))
+    return QuadraticFit(low + v * (high - low), predicted, float(fv[0]), residual)
 
 
 EXACT_MAX_GENES = 6  # 3^6 = 729 active sets; beyond, a local quasi-Newton search

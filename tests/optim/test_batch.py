@@ -95,7 +95,9 @@ def test_wide_batches_reach_the_optimum_in_fewer_rounds(name):
         for r in results:
             assert r.objective <= minimum * 1.005, (batch, r.objective)
         rounds[batch] = statistics.median(r.rounds for r in results)
-    assert rounds[32] * 3 <= rounds[2], rounds
+    # at least half the rounds (measured: 24.5 -> 10 on the bound and kink, 47.5 -> 11.5
+    # in the valley; 3-fold on both before the model stop shortened the narrow runs)
+    assert rounds[32] * 2 <= rounds[2], rounds
 
 
 def test_a_wide_compass_search_lands_on_the_bound_in_fewer_rounds():

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import io
 import itertools
 import json
@@ -13,7 +14,7 @@ import pytest
 from suspga import config
 from suspga.cli import main
 from suspga.log.reader import read_log
-from suspga.optim.driver import StopRules, run_ga
+from suspga.optim.driver import STOP_DEFAULTS, StopRules, run_ga
 from suspga.optim.ga import GeneticAlgorithm, _survivors, default_population, params_for
 from suspga.optim.landscape import landscape
 from suspga.optim.problem import CachedObjective, DesignSpace
@@ -181,6 +182,45 @@ def test_stopping_rules():
     assert Stalled(10, 1e-6).check(improving) is None
     rules = [MaxGenerations(20), Converged(1e-3), Stalled(10)]
     assert first_reason(rules, flat) == "stalled"
+
+
+def _analytic(f) -> CachedObjective:
+    space = DesignSpace(("ks", "cs"), np.array([0.0, 0.0]), np.array([1.0, 1.0]))
+
+    def evaluate(designs):
+        x = np.array([[d["ks"], d["cs"]] for d in designs])
+        values = f(x[:, 0], x[:, 1])
+        return SimpleNamespace(metrics={"objective": values}, failure=(None,) * len(values))
+
+    return CachedObjective(evaluate, space)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_model_stop_ends_a_smooth_interior_run_early_and_not_a_kinked_one(seed):
+    """The default stop rules on a bowl (minimum 3 at (0.3, 0.7)): the quadratic fit
+    confirms the best before the stall window would, and the run ends at the minimum.
+    With a kink through the minimum the fit confirms only a population drawn within
+    the tolerance of it (no quadratic fits |x| across a wider one)."""
+
+    def bowl(ks, cs):
+        return 3.0 + (ks - 0.3) ** 2 + 0.5 * (ks - 0.3) * (cs - 0.7) + 2 * (cs - 0.7) ** 2
+
+    defaults = params_for("suspga", batch=2)
+    with_model = STOP_DEFAULTS["suspga"]
+    smooth = run_ga(_analytic(bowl), defaults, np.random.default_rng(seed), stop=with_model)
+    assert smooth.stop_reason == "model_converged"
+    assert smooth.objective <= 3.0 * (1 + 1e-5)
+    without = dataclasses.replace(with_model, model_rtol=0.0)
+    stalled = run_ga(_analytic(bowl), defaults, np.random.default_rng(seed), stop=without)
+    assert stalled.stop_reason == "stalled"
+    assert smooth.simulations < stalled.simulations
+    kinked = run_ga(
+        _analytic(lambda ks, cs: bowl(ks, cs) + np.abs(ks - 0.3)),
+        defaults,
+        np.random.default_rng(seed),
+        stop=with_model,
+    )
+    assert kinked.objective <= 3.0 * (1 + 1e-4), kinked.stop_reason
 
 
 def test_optimize_cli_json_reports_the_run(tmp_path):

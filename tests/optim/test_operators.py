@@ -11,6 +11,7 @@ from suspga.optim.surrogate import (
     TRUST_MARGIN,
     box_quadratic_minimum,
     n_coefficients,
+    quadratic_fit,
     quadratic_minimum,
 )
 
@@ -227,3 +228,33 @@ def test_box_quadratic_minimum_beyond_the_exact_size_uses_a_local_search():
     inside = rng.uniform(0.3, 0.7, d)
     v = box_quadratic_minimum(-h @ inside, h, np.zeros(d), np.ones(d))
     np.testing.assert_allclose(v, inside, atol=1e-6)
+
+
+def test_a_quadratic_fit_confirms_a_sampled_smooth_minimum_only():
+    """``QuadraticFit.confirms``: exact fit and no predicted gain, both within rtol."""
+    low, high = np.zeros(2), np.ones(2)
+    centre, hessian = np.array([0.4, 0.6]), np.array([[2.0, 0.5], [0.5, 1.0]])
+    around = centre + 0.01 * np.array(
+        [[0, 0], [1, 0], [-1, 0], [0, 1], [0, -1], [1, 1], [-1, 1], [1, -1], [-1, -1]]
+    )
+    fit = quadratic_fit(around, _bowl(around, centre, hessian), low, high)
+    np.testing.assert_allclose(fit.predicted, 7.0, rtol=1e-12)
+    assert fit.residual <= 1e-12 and fit.confirms(1e-9)
+    # the same bowl sampled beside its minimum: the fit predicts its own minimiser's value
+    shifted = around + 0.03
+    fit = quadratic_fit(shifted, _bowl(shifted, centre, hessian), low, high)
+    np.testing.assert_allclose(fit.predicted, _bowl(fit.minimiser[None], centre, hessian)[0])
+    # by hand: the best sample is dx = (0.02, 0.02) off the centre, 7 + dx.H.dx/2 = 7.0008;
+    # the trust region (the samples' box widened by a quarter) ends at dx = (0.015, 0.015)
+    np.testing.assert_allclose(fit.minimiser, centre + 0.015)
+    np.testing.assert_allclose(fit.best - fit.predicted, 0.0008 - 0.00045, rtol=1e-9)
+    assert not fit.confirms(1e-5)
+    # a kink through the best sample: no quadratic fits |x| on samples spread unevenly
+    # (on a symmetric three-level stencil |x| is x^2/h exactly: any fit would confirm)
+    scattered = centre + 0.01 * np.random.default_rng(2).normal(size=(12, 2))
+    scattered[0] = centre
+    kink = 7.0 + np.abs(scattered[:, 0] - centre[0]) + (scattered[:, 1] - centre[1]) ** 2
+    fit = quadratic_fit(scattered, kink, low, high)
+    assert fit.residual > 5 * 1e-5 * 7.0
+    assert not fit.confirms(1e-5)
+    assert quadratic_fit(around[:7], _bowl(around[:7], centre, hessian), low, high) is None
