@@ -37,8 +37,9 @@ class StopRules:
         stall_generations: stop after this many generations without improvement; 0 disables.
         stall_rtol: what counts as improvement, relative to |best|.
         model_rtol: stop when the quadratic fit to the population
-            (``GeneticAlgorithm.quadratic``) reproduces every fitted design and
-            predicts no gain over the best, both within model_rtol * |best|
+            (``GeneticAlgorithm.quadratic``) predicts every fitted design when fitted
+            without it and predicts no gain over the best, both within
+            model_rtol * |best|
             (``QuadraticFit.confirms``): the population has converged on a smooth
             minimum and the stall window would only confirm it; the polish then
             checks at its finest step only. 0 disables.

@@ -69,7 +69,11 @@ class QuadraticFit:
         minimiser: (d,) its trust-region minimiser, inside the bounds.
         predicted: the quadratic's value there, objective units.
         best: the lowest objective among the fitted designs.
-        residual: the largest |f - q| over the fitted designs, objective units.
+        residual: the largest error of the fit at a fitted design when fitted without it
+            (the leave-one-out, PRESS, residual e_i / (1 - h_ii), h the hat matrix),
+            objective units; infinite when a design fixes the fit alone (h_ii = 1:
+            near-duplicate designs, too few distinct ones), so that a fit that merely
+            interpolates confirms nothing.
     """
 
     minimiser: np.ndarray
@@ -78,8 +82,9 @@ class QuadraticFit:
     residual: float
 
     def confirms(self, rtol: float) -> bool:
-        """Whether the fit is exact and predicts no gain, both within rtol * |best|:
-        the best design is the model's own minimum over its trust region."""
+        """Whether the fit predicts each design from the others and predicts no gain,
+        both within rtol * |best|: the best design is the minimum over its trust region
+        of a model the designs check."""
         tol = rtol * abs(self.best)
         return self.residual <= tol and self.best - self.predicted <= tol
 
@@ -122,7 +127,7 @@ def quadratic_fit(
     scale = max(float(np.ptp(fv)), 1e-300)
     features = _features(u)
     coef, *_ = np.linalg.lstsq(features, (fv - fv[0]) / scale, rcond=None)
-    residual = float(np.max(np.abs(features @ coef - (fv - fv[0]) / scale))) * scale
+    residual = _left_out_residual(features, features @ coef - (fv - fv[0]) / scale) * scale
     g = coef[1 : 1 + d]
     h = np.zeros((d, d))
     i, j = _upper(d)
@@ -134,6 +139,17 @@ def quadratic_fit(
     v = box_quadratic_minimum(g, h, lo, hi)
     predicted = float(fv[0] + scale * (coef[0] + g @ v + 0.5 * v @ h @ v))
     return QuadraticFit(low + v * (high - low), predicted, float(fv[0]), residual)
+
+
+def _left_out_residual(features: np.ndarray, residuals: np.ndarray) -> float:
+    """max |e_i / (1 - h_ii)| of a least-squares fit with design matrix ``features``
+    (k, p) and residuals e (k,); inf where a leverage h_ii reaches 1."""
+    u, sv, _ = np.linalg.svd(features, full_matrices=False)
+    rank = int(np.sum(sv > sv[0] * 1e-8))
+    leverage = np.sum(u[:, :rank] ** 2, axis=1)
+    if rank < features.shape[1] or np.any(leverage > 1.0 - 1e-6):
+        return float("inf")
+    return float(np.max(np.abs(residuals) / (1.0 - leverage)))
 
 
 EXACT_MAX_GENES = 6  # 3^6 = 729 active sets; beyond, a local quasi-Newton search

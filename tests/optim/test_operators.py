@@ -258,3 +258,8 @@ def test_a_quadratic_fit_confirms_a_sampled_smooth_minimum_only():
     assert fit.residual > 5 * 1e-5 * 7.0
     assert not fit.confirms(1e-5)
     assert quadratic_fit(around[:7], _bowl(around[:7], centre, hessian), low, high) is None
+    # designs that leave the fit free (all on one line, as a population on a bound) fit a
+    # bowl exactly, but no design is checked by the others: nothing is confirmed
+    line = np.column_stack([np.linspace(0.2, 0.6, 9), np.full(9, 0.5)])
+    fit = quadratic_fit(line, _bowl(line, centre, hessian), low, high)
+    assert fit.residual == np.inf and not fit.confirms(1e-5)
