@@ -39,10 +39,9 @@ class StopRules:
         model_rtol: stop when the quadratic fit to the population
             (``GeneticAlgorithm.quadratic``) predicts every fitted design when fitted
             without it and predicts no gain over the best, both within
-            model_rtol * |best|
-            (``QuadraticFit.confirms``): the population has converged on a smooth
-            minimum and the stall window would only confirm it; the polish then
-            checks at its finest step only. 0 disables.
+            model_rtol * |best| (``QuadraticFit.confirms``): the population has
+            converged on a smooth minimum and the stall window would only confirm it;
+            the polish then checks at its finest step only. 0 disables.
     """
 
     converge_rtol: float = 0.0
