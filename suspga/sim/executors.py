@@ -11,11 +11,15 @@ of the others), so the seed alone decides the run.
 - ``dask://HOST:PORT``: an existing Dask scheduler.
 
 On Dask, each worker builds its own compiled model and rollout pool once (a worker
-plugin) and keeps them between generations; a generation goes out as chunks of at
-least MIN_CHUNK designs (up to CHUNKS_PER_WORKER per worker), not one task per
-individual. An executor's ``width`` (designs it simulates at once) is the GA's batch.
-A chunk lost with a worker is re-run by the scheduler elsewhere. A Ray adapter would
-have the same shape: a per-actor evaluator and a map over chunks.
+plugin) and keeps them between generations. A generation goes to one Dask actor per
+worker (:class:`EvaluatorActor`, that worker's evaluator), each given a share of the
+designs in proportion to its threads: an actor call goes from the client straight to
+its worker, without the scheduler's task round trip, which is most of what a small
+generation costs on a cluster (measured: docs/performance.md). A share lost with its
+worker is re-run as scheduler tasks (chunks of at least MIN_CHUNK designs, up to
+CHUNKS_PER_WORKER per worker, each retried), which the scheduler places on the workers
+left. An executor's ``width`` (designs it simulates at once) is the GA's batch. A Ray
+adapter would have the same shape: a per-actor evaluator and a map over shares.
 """
 
 from __future__ import annotations
@@ -35,6 +39,7 @@ from suspga.sim.evaluation import Evaluation, Evaluator
 PLUGIN_NAME = "suspga-evaluator"
 CHUNKS_PER_WORKER = 4
 MIN_CHUNK = 16  # designs: each chunk costs a call on its worker (measured: docs/performance.md)
+ACTOR_POLL_S = 0.5  # s between checks that a worker whose actor is being made is still there
 
 
 def parse_executor(spec: str) -> str:
@@ -107,9 +112,33 @@ def evaluate_chunk(designs: Sequence[Mapping[str, float]], plugin: str) -> tuple
     """A Dask task: one chunk of designs on this worker's evaluator of the scenario."""
     from distributed import get_worker
 
-    evaluator = get_worker().plugins[plugin].evaluator
+    return _evaluate_on(get_worker().plugins[plugin].evaluator, designs)
+
+
+def _evaluate_on(
+    evaluator: Evaluator, designs: Sequence[Mapping[str, float]]
+) -> tuple[dict, tuple]:
+    """(metric name -> (n,) values, per design failure): what a worker sends back."""
     result = evaluator.evaluate(designs)
     return dict(result.metrics), result.failure
+
+
+class EvaluatorActor:
+    """A Dask actor on one worker: that worker's evaluator of the scenario (the worker
+    plugin's), called by the client directly.
+
+    Args:
+        plugin: the worker plugin's name (:func:`plugin_name`).
+    """
+
+    def __init__(self, plugin: str):
+        from distributed import get_worker
+
+        self.evaluator = get_worker().plugins[plugin].evaluator
+
+    def evaluate(self, designs: Sequence[Mapping[str, float]]) -> tuple[dict, tuple]:
+        """One share of a generation, as :func:`evaluate_chunk`."""
+        return _evaluate_on(self.evaluator, designs)
 
 
 class DaskExecutor:
@@ -161,6 +190,7 @@ class DaskExecutor:
                 f"cannot reach the Dask scheduler ({exc})", file="--executor"
             ) from None
         self.plugin = plugin_name(scen)
+        self._actors: dict[str, tuple[object, object]] = {}  # address -> (future, actor)
         self.client.register_plugin(_worker_plugin_class()(scen), name=self.plugin)
 
     @property
@@ -176,6 +206,68 @@ class DaskExecutor:
     def evaluate(self, designs: Sequence[Mapping[str, float]]) -> Evaluation:
         """Same contract as :meth:`Evaluator.evaluate`."""
         designs = [dict(d) for d in designs]
+        actors = self._current_actors()
+        if not actors:
+            metrics, failure = self._as_tasks(designs)
+            return Evaluation(designs=tuple(designs), metrics=metrics, failure=failure)
+        threads = np.array([nthreads for _, nthreads in actors], float)
+        bounds = np.concatenate([[0.0], np.cumsum(threads) / threads.sum() * len(designs)])
+        bounds = bounds.round().astype(int)
+        shares = [(designs[a:b], actor) for (actor, _), (a, b) in
+                  zip(actors, itertools.pairwise(bounds), strict=True) if b > a]  # fmt: skip
+        calls = [actor.evaluate(share) for share, actor in shares]
+        parts: list[tuple[dict, tuple] | None] = []
+        for call in calls:
+            try:
+                parts.append(call.result())
+            except OSError:  # its worker is gone: its share is re-run as tasks below
+                parts.append(None)
+        if None in parts:
+            self._actors.clear()  # made again, on the workers there are, next time
+            parts = [part if part is not None else self._as_tasks(share)
+                     for part, (share, _) in zip(parts, shares, strict=True)]  # fmt: skip
+        metrics = {name: np.concatenate([p[0][name] for p in parts]) for name in parts[0][0]}
+        failure = tuple(f for p in parts for f in p[1])
+        return Evaluation(designs=tuple(designs), metrics=metrics, failure=failure)
+
+    def _current_actors(self) -> list[tuple[object, int]]:
+        """(actor, its worker's threads) per worker now, in address order: actors are
+        made on workers that joined and dropped with workers that left. A worker lost
+        while its actor is being made gets none (its task would wait for it forever);
+        with no actor at all, the generation goes as tasks."""
+        from distributed import wait
+
+        workers = self.client.scheduler_info().get("workers", {})
+        for address in set(self._actors) - set(workers):
+            del self._actors[address]
+        pending = {
+            address: self.client.submit(
+                EvaluatorActor, self.plugin, actor=True, workers=[address], pure=False
+            )
+            for address in sorted(set(workers) - set(self._actors))
+        }
+        while pending:
+            with contextlib.suppress(TimeoutError):
+                wait(list(pending.values()), timeout=ACTOR_POLL_S, return_when="FIRST_COMPLETED")
+            alive = self.client.scheduler_info().get("workers", {})
+            for address, future in list(pending.items()):
+                if future.status == "finished":
+                    # the future keeps the actor alive on its worker while it is held
+                    self._actors[address] = (future, future.result())
+                elif future.done() or address not in alive:
+                    future.cancel()
+                else:
+                    continue
+                del pending[address]
+        return [
+            (self._actors[a][1], max(1, int(workers[a].get("nthreads", 1))))
+            for a in sorted(self._actors)
+            if a in workers
+        ]
+
+    def _as_tasks(self, designs: list[dict]) -> tuple[dict, tuple]:
+        """Evaluates ``designs`` as scheduler tasks, in chunks, each retried on another
+        worker if its own is lost; returns them as one share's result."""
         workers = max(1, self.workers)
         nchunk = min(self.chunks_per_worker * workers, -(-len(designs) // self.min_chunk))
         nchunk = max(1, min(len(designs), max(nchunk, workers)))
@@ -184,12 +276,12 @@ class DaskExecutor:
         futures = self.client.map(evaluate_chunk, chunks, plugin=self.plugin, pure=False, retries=2)
         parts = self.client.gather(futures)
         metrics = {name: np.concatenate([p[0][name] for p in parts]) for name in parts[0][0]}
-        failure = tuple(f for p in parts for f in p[1])
-        return Evaluation(designs=tuple(designs), metrics=metrics, failure=failure)
+        return metrics, tuple(f for p in parts for f in p[1])
 
     def close(self) -> None:
         client = getattr(self, "client", None)
         if client is not None:
+            getattr(self, "_actors", {}).clear()
             if self.cluster is None and getattr(self, "plugin", None):
                 # a cluster that outlives the run: free this scenario's evaluators
                 with contextlib.suppress(Exception):

@@ -186,13 +186,19 @@ def test_half_car_nsga2_on_the_cluster_equals_local(cluster, tmp_path):
         assert local[key] == remote[key], key
 
 
-def test_a_worker_killed_mid_generation_loses_no_individual(cluster):
+@pytest.mark.parametrize("warm", [False, True])
+def test_a_worker_killed_mid_generation_loses_no_individual(cluster, warm):
+    """Killed while its actor is being made (a fresh executor) or while it runs its
+    share (``warm``: the actors made by an earlier generation)."""
     scen = config.load(KNOWN)
     batch = designs(400, seed=1)
     with Evaluator(scen) as local:
         expected = local.evaluate(batch)
     executor = DaskExecutor(scen, f"dask://{cluster}", chunks_per_worker=8)
     try:
+        if warm:
+            assert_same(executor.evaluate(batch[:4]), local_head(expected, 4))
+            assert len(executor._actors) == 2  # one actor per worker, kept
         pids = executor.client.run(os.getpid)  # worker address -> pid
         assert len(pids) == 2
         victim = next(iter(pids.values()))
@@ -207,6 +213,15 @@ def test_a_worker_killed_mid_generation_loses_no_individual(cluster):
         executor.client.wait_for_workers(2, timeout=60)  # the nanny restarted it
     finally:
         executor.close()
+
+
+def local_head(evaluation, n: int):
+    """The first n designs of an evaluation."""
+    return type(evaluation)(
+        designs=evaluation.designs[:n],
+        metrics={k: v[:n] for k, v in evaluation.metrics.items()},
+        failure=evaluation.failure[:n],
+    )
 
 
 def test_unreachable_scheduler_is_a_clear_error():
