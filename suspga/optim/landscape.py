@@ -110,7 +110,10 @@ def compass_search(
     A batch of ``width`` designs (an executor's width) holds m = width // 2d step
     lengths at once, up and down each gene: the step, half of it, a quarter ...,
     and from m = 4 also twice and four times the step (capped at half the range), so
-    that a long walk to a bound takes a few rounds. The search moves to the best
+    that a long walk to a bound takes a few rounds; when m >= 4 lengths cannot hold
+    every halving left down to ``min_step``, they spread evenly (in log) from the
+    longest to the last halving, so that a round that improves nothing ends the search
+    (a converged wide polish costs one round, not two). The search moves to the best
     improvement and goes on from the step that made it, or from the shortest step
     halved when none did. m = 1 is the plain search, one round per halving; each round
     is one call of ``problem``.
@@ -142,8 +145,7 @@ def compass_search(
         longer = min(2, lengths // 4)
     h, directions = step, axes
     while h >= min_step:
-        scales = h * 2.0 ** np.arange(longer, longer - lengths, -1)
-        scales = scales[(scales >= min_step) & ((scales <= 0.5) | (scales == h))]
+        scales = _lengths(h, longer, lengths, min_step)
         trial = np.clip(u + (scales[:, None, None] * directions).reshape(-1, space.dim), 0.0, 1.0)
         scale_of = np.repeat(scales, len(directions))
         moved = np.any(trial != u, axis=1)
@@ -160,3 +162,16 @@ def compass_search(
         else:
             h, directions = float(scales[-1]) / 2.0, axes
     return space.denormalise(u), f
+
+
+def _lengths(h: float, longer: int, m: int, min_step: float) -> np.ndarray:
+    """A round's m step lengths from h (normalised): h x 2^longer, ..., halving, none
+    below ``min_step`` nor above half the range (bar h itself). When the halvings left
+    down to ``min_step`` outnumber m >= 4, the m lengths spread evenly (in log) from the
+    longest to the last halving instead, so that a round that improves nothing ends
+    the search rather than leaving a round of finer steps."""
+    halvings = h * 2.0 ** np.arange(longer, longer - 64, -1)
+    halvings = halvings[(halvings >= min_step) & ((halvings <= 0.5) | (halvings == h))]
+    if m >= 4 and len(halvings) > m:
+        return np.geomspace(halvings[0], halvings[-1], m)
+    return halvings[:m]

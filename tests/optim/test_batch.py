@@ -116,6 +116,33 @@ def test_a_wide_compass_search_lands_on_the_bound_in_fewer_rounds():
     assert found[32][1] * 2 <= found[1][1], found
 
 
+@pytest.mark.parametrize("width", [1, 8, 32])
+def test_a_polish_at_the_minimum_tries_every_halving_down_to_the_least(width):
+    """At a smooth minimum nothing improves: the search still tries each gene up and down
+    at its longest step and at the last halving at or above ``min_step`` (2 % / 16 =
+    0.125 %), in as many rounds as its lengths need: at width 1 each of the five
+    halvings takes a round along the axes and one across them, at width 8 two halvings
+    share those two rounds, and at width 32 one round holds every direction at four
+    lengths spread from 4 % to 0.125 % of the range."""
+    f, _ = OBJECTIVES["curved valley"]
+    tried = []
+
+    def bowl(ks, cs):
+        tried.extend(zip(ks, cs, strict=True))
+        return f(ks, cs)
+
+    problem = as_problem(bowl)
+    start = np.array([105000.0, 75000.0])  # the valley's minimum
+    x, fx = compass_search(
+        problem, start, float(f(*start)), step=0.02, min_step=0.001, width=width, diagonals=True
+    )
+    assert np.array_equal(x, start) and fx == 1.0
+    steps = {abs(k - start[0]) / (SPACE.high[0] - SPACE.low[0]) for k, c in tried if c == start[1]}
+    assert min(steps) == pytest.approx(0.02 / 16)
+    assert max(steps) == pytest.approx(0.02 if width < 32 else 0.04)
+    assert problem.rounds == {1: 10, 8: 6, 32: 1}[width]
+
+
 def test_the_stall_window_counts_children_not_generations():
     rules = StopRules(stall_generations=12, stall_rtol=1e-5)
 
