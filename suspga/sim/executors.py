@@ -24,6 +24,7 @@ adapter would have the same shape: a per-actor evaluator and a map over shares.
 
 from __future__ import annotations
 
+import concurrent.futures
 import contextlib
 import hashlib
 import itertools
@@ -141,6 +142,17 @@ class EvaluatorActor:
         return _evaluate_on(self.evaluator, designs)
 
 
+def _call(method, *args):
+    """An actor call's future; one that raises ``OSError`` when its worker is already
+    known to be lost (the actor refuses the call)."""
+    try:
+        return method(*args)
+    except RuntimeError as exc:  # "Worker holding Actor was lost"
+        failed = concurrent.futures.Future()
+        failed.set_exception(OSError(str(exc)))
+        return failed
+
+
 class DaskExecutor:
     """Evaluates populations on a Dask cluster.
 
@@ -215,7 +227,7 @@ class DaskExecutor:
         bounds = bounds.round().astype(int)
         shares = [(designs[a:b], actor) for (actor, _), (a, b) in
                   zip(actors, itertools.pairwise(bounds), strict=True) if b > a]  # fmt: skip
-        calls = [actor.evaluate(share) for share, actor in shares]
+        calls = [_call(actor.evaluate, share) for share, actor in shares]
         parts: list[tuple[dict, tuple] | None] = []
         for call in calls:
             try:
@@ -238,8 +250,9 @@ class DaskExecutor:
         from distributed import wait
 
         workers = self.client.scheduler_info().get("workers", {})
-        for address in set(self._actors) - set(workers):
-            del self._actors[address]
+        for address, (future, _) in list(self._actors.items()):
+            if address not in workers or future.status != "finished":  # its worker lost
+                del self._actors[address]
         pending = {
             address: self.client.submit(
                 EvaluatorActor, self.plugin, actor=True, workers=[address], pure=False
