@@ -188,8 +188,9 @@ def test_half_car_nsga2_on_the_cluster_equals_local(cluster, tmp_path):
 
 @pytest.mark.parametrize("warm", [False, True])
 def test_a_worker_killed_mid_generation_loses_no_individual(cluster, warm):
-    """Killed while its actor is being made (a fresh executor) or while it runs its
-    share (``warm``: the actors made by an earlier generation)."""
+    """A fresh executor (the kill lands while the actors are being made, as when this
+    test runs alone on a new cluster, or while they run their shares) or ``warm``, its
+    actors made by an earlier generation (the kill lands while they run)."""
     scen = config.load(KNOWN)
     batch = designs(400, seed=1)
     with Evaluator(scen) as local:
