@@ -24,7 +24,6 @@ adapter would have the same shape: a per-actor evaluator and a map over shares.
 
 from __future__ import annotations
 
-import concurrent.futures
 import contextlib
 import hashlib
 import itertools
@@ -142,15 +141,19 @@ class EvaluatorActor:
         return _evaluate_on(self.evaluator, designs)
 
 
-def _call(method, *args):
-    """An actor call's future; one that raises ``OSError`` when its worker is already
-    known to be lost (the actor refuses the call)."""
+def _join(parts: Sequence[tuple[dict, tuple]]) -> tuple[dict, tuple]:
+    """Consecutive shares' (metrics, failures) as one."""
+    metrics = {name: np.concatenate([p[0][name] for p in parts]) for name in parts[0][0]}
+    return metrics, tuple(f for p in parts for f in p[1])
+
+
+def _start(actor, share: list[dict]):
+    """The actor call's future for one share, or None when its worker is already known
+    to be lost (the actor refuses the call with a RuntimeError)."""
     try:
-        return method(*args)
-    except RuntimeError as exc:  # "Worker holding Actor was lost"
-        failed = concurrent.futures.Future()
-        failed.set_exception(OSError(str(exc)))
-        return failed
+        return actor.evaluate(share)
+    except RuntimeError:  # "Worker holding Actor was lost"
+        return None
 
 
 class DaskExecutor:
@@ -227,19 +230,18 @@ class DaskExecutor:
         bounds = bounds.round().astype(int)
         shares = [(designs[a:b], actor) for (actor, _), (a, b) in
                   zip(actors, itertools.pairwise(bounds), strict=True) if b > a]  # fmt: skip
-        calls = [_call(actor.evaluate, share) for share, actor in shares]
+        calls = [_start(actor, share) for share, actor in shares]
         parts: list[tuple[dict, tuple] | None] = []
         for call in calls:
             try:
-                parts.append(call.result())
+                parts.append(call.result() if call is not None else None)
             except OSError:  # its worker is gone: its share is re-run as tasks below
                 parts.append(None)
         if None in parts:
             self._actors.clear()  # made again, on the workers there are, next time
             parts = [part if part is not None else self._as_tasks(share)
                      for part, (share, _) in zip(parts, shares, strict=True)]  # fmt: skip
-        metrics = {name: np.concatenate([p[0][name] for p in parts]) for name in parts[0][0]}
-        failure = tuple(f for p in parts for f in p[1])
+        metrics, failure = _join(parts)
         return Evaluation(designs=tuple(designs), metrics=metrics, failure=failure)
 
     def _current_actors(self) -> list[tuple[object, int]]:
@@ -287,9 +289,7 @@ class DaskExecutor:
         bounds = np.linspace(0, len(designs), nchunk + 1).round().astype(int)
         chunks = [designs[a:b] for a, b in itertools.pairwise(bounds) if b > a]
         futures = self.client.map(evaluate_chunk, chunks, plugin=self.plugin, pure=False, retries=2)
-        parts = self.client.gather(futures)
-        metrics = {name: np.concatenate([p[0][name] for p in parts]) for name in parts[0][0]}
-        return metrics, tuple(f for p in parts for f in p[1])
+        return _join(self.client.gather(futures))
 
     def close(self) -> None:
         client = getattr(self, "client", None)
