@@ -74,7 +74,10 @@ def main() -> None:
             if len(scen.genes) == 2:
                 land = landscape(problem, grid=args.grid)
                 x, f = land.optimum, land.optimum_objective
-                method = f"landscape: grid {args.grid} x {args.grid}, polish from 4 minima"
+                method = (
+                    f"landscape: grid {args.grid} x {args.grid}, polish from 4 minima, "
+                    "profile search"
+                )
             else:
                 x, f = multistart(problem, args.sample, args.starts)
                 method = (

@@ -3,13 +3,18 @@
 The grid's best cell need not be the optimum's cell (a penalty kink, a second basin),
 and a quasi-Newton polish stops short of a bound or a kink, so the polish starts from
 the grid's best local minima and each L-BFGS-B result is refined by a bound-aware
-compass search (steps clipped onto the bounds, halved down to 1e-9 of the range)."""
+compass search (steps clipped onto the bounds, across gene pairs too, halved down to
+1e-9 of the range). A pattern search still stops on a constraint's edge that crosses
+the axes at a slant (every step it tries leaves the edge), so the best of those
+polishes ends with a profile search: nested bounded Brent line searches, one gene
+outside and the other inside, in both orders, which follow an edge of any slope."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import numpy as np
+from scipy import optimize
 
 from suspga.optim.baselines import local_search
 from suspga.optim.problem import CachedObjective
@@ -64,9 +69,10 @@ def landscape(problem: CachedObjective, *, grid: int = 41, starts: int = 4) -> L
         x, f = (polished.best, polished.objective)
         if not f < float(values.flat[cell]):
             x, f = start, float(values.flat[cell])
-        x, f = compass_search(problem, x, f, step=1.0 / (grid - 1))
+        x, f = compass_search(problem, x, f, step=1.0 / (grid - 1), diagonals=True)
         if f < optimum_f:
             optimum, optimum_f = x, f
+    optimum, optimum_f = profile_search(problem, optimum, optimum_f, width=2.0 / (grid - 1))
     return Landscape(
         names=(space.names[0], space.names[1]),
         axes=axes,
@@ -76,6 +82,67 @@ def landscape(problem: CachedObjective, *, grid: int = 41, starts: int = 4) -> L
         optimum=optimum,
         optimum_objective=optimum_f,
     )
+
+
+def profile_search(
+    problem: CachedObjective,
+    start: np.ndarray,
+    f_start: float,
+    *,
+    width: float,
+    xatol: float = 1e-4,
+) -> tuple[np.ndarray, float]:
+    """Minimises a two-gene objective near ``start`` by its profile: in normalised
+    coordinates, the outer gene by a bounded Brent search over start +- ``width``, each of
+    its trials the minimum over the inner gene by another within +- 2 ``width`` of the
+    start's (a box bound in reach is also tried exactly); then the same with the genes'
+    roles swapped, from the best found. A line search in each gene needs no direction
+    that stays on a slanted edge, so it follows a kink a pattern search stops on.
+
+    Args:
+        problem: the objective over exactly two genes.
+        start: (2,) genes, SI units.
+        f_start: their objective.
+        width: the outer search's half-width, of each gene's range.
+        xatol: each line search's tolerance, of the range.
+
+    Returns:
+        (the best genes evaluated, their objective), ``start`` if nothing was better.
+    """
+    space = problem.space
+    best_u, best_f = space.normalise(np.asarray(start, float)), float(f_start)
+
+    def value(u: np.ndarray) -> float:
+        nonlocal best_u, best_f
+        v = float(problem(space.denormalise(u[None, :]))[0])
+        if v < best_f:
+            best_u, best_f = u.copy(), v
+        return v if np.isfinite(v) else float(np.finfo(float).max)
+
+    def line_min(func, centre: float, half: float) -> float:
+        lo, hi = max(0.0, centre - half), min(1.0, centre + half)
+        found = optimize.minimize_scalar(
+            func, bounds=(lo, hi), method="bounded", options={"xatol": xatol}
+        )
+        # bounded Brent never tries its ends: a bound in reach is tried exactly
+        return min([float(found.fun), *(func(e) for e in (lo, hi) if e in (0.0, 1.0))])
+
+    def search(outer: int) -> None:
+        inner, centre = 1 - outer, best_u.copy()
+
+        def point(a: float, b: float) -> float:
+            u = centre.copy()
+            u[outer], u[inner] = a, b
+            return value(u)
+
+        def profile(a: float) -> float:
+            return line_min(lambda b: point(a, b), centre[inner], 2.0 * width)
+
+        line_min(profile, centre[outer], width)
+
+    search(0)
+    search(1)
+    return space.denormalise(best_u), best_f
 
 
 def _best_minima(values: np.ndarray, count: int) -> list[int]:

@@ -1,5 +1,5 @@
 """The landscape's optimum against a dense reference grid, on analytic objectives whose
-optimum lies on a bound, in a corner and on a kink."""
+optimum lies on a bound, in a corner, on a kink and on a constraint's slanted edge."""
 
 from __future__ import annotations
 
@@ -24,6 +24,29 @@ OBJECTIVES = {
         - 1.0 * np.exp(-(((ks - 60000) / 8000) ** 2 + ((cs - 30000) / 8000) ** 2))
         - 1.02 * np.exp(-(((ks - 151111) / 2500) ** 2 + ((cs - 118888) / 2500) ** 2))
     ),
+}
+
+
+def edge(slope, bend, lift):
+    """A penalised constraint (the suite's static penalty) whose edge crosses the box at a
+    slant: in normalised genes (a, b), the objective 1 + b + lift (a - 0.3)^2 wants b
+    low, b >= 0.5 + slope (a - 0.3) + bend (a - 0.3)^2 holds it up, and the optimum lies
+    on that edge, where no step of one gene, nor of both by the same amount, improves."""
+
+    def f(ks, cs):
+        a, b = SPACE.normalise(np.stack([ks, cs], axis=-1)).T
+        limit = 0.5 + slope * (a - 0.3) + bend * (a - 0.3) ** 2
+        return 1 + b + lift * (a - 0.3) ** 2 + 50 * np.maximum(limit - b, 0)
+
+    return f
+
+
+# three of these four edges the grid and pattern search alone ended 0.5-0.8 % above
+OBJECTIVES |= {
+    "edge, shallow and bent": edge(-0.25, 1.0, 0.3),
+    "edge, slanted": edge(-0.7, 0.0, 0.3),
+    "edge, steep": edge(-1.5, 0.0, 1.0),
+    "edge, rising": edge(0.3, 1.0, 1.0),
 }
 
 
