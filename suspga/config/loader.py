@@ -613,7 +613,7 @@ GA_KEYS = {
     "mode", "population", "generations", "seed", "q", "crossover_rate", "heuristic_share",
     "mutation_rate", "boundary_share", "uniform_share", "b", "elite", "offspring",
     "quadratic", "polish", "batch", "converge_rtol", "stall_generations", "stall_rtol",
-    "model_rtol",
+    "model_rtol", "corners",
 }  # fmt: skip
 
 
@@ -664,6 +664,7 @@ def _ga(data: Any, file: str, genes: int) -> GASpec:
         offspring=_offspring(r, base.offspring),
         quadratic=r.flag("quadratic", base.quadratic),
         polish=r.flag("polish", base.polish),
+        corners=r.flag("corners", base.corners),
         batch=_whole(r, "batch", base.batch, minimum=0, maximum=MAX_POPULATION),
         **rates,
     )

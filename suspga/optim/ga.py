@@ -40,6 +40,7 @@ from suspga.optim import operators as op
 from suspga.optim.surrogate import QuadraticFit, first_distinct, n_coefficients, quadratic_fit
 
 MODES = ("gaot", "suspga")
+CORNER_GENES = 3  # GAParams.corners: up to this many genes (2^3 = 8 corners)
 STENCIL = 0.1  # a wide batch's stencil radius around the quadratic's minimiser, of the spread
 
 
@@ -84,6 +85,10 @@ class GAParams:
             several step lengths per round; so sequential rounds fall as W grows.
             W up to ``offspring`` (1 or 2 by default) is the narrow GA, unchanged;
             gaot mode ignores it.
+        corners: the initial population also holds the box's 2^d corners (up to
+            CORNER_GENES genes: 4 designs for 2 genes, 8 for 3), so that an optimum in a
+            corner whose basin is too small for the random sample is in the first
+            round (the first generation keeps the best ``population`` of them all).
     """
 
     mode: str = "suspga"
@@ -101,6 +106,7 @@ class GAParams:
     quadratic: bool = True
     polish: bool = True
     batch: int = 0
+    corners: bool = True
 
 
 DEFAULTS = {
@@ -119,6 +125,7 @@ DEFAULTS = {
         offspring=0,
         quadratic=False,
         polish=False,
+        corners=False,
     ),
     "suspga": GAParams(),
 }
@@ -162,6 +169,13 @@ def surrogate_children(params: GAParams) -> int:
     if not params.quadratic:
         return 0
     return params.batch // 2 if is_wide(params) else 1
+
+
+def box_corners(low: np.ndarray, high: np.ndarray) -> np.ndarray:
+    """The 2^d corners of the box [low, high], (2^d, d)."""
+    d = len(low)
+    bits = (np.arange(2**d)[:, None] >> np.arange(d)[None, :]) & 1
+    return np.where(bits == 1, high, low).astype(float)
 
 
 def default_population(mode: str, genes: int) -> int:
@@ -263,6 +277,8 @@ class GeneticAlgorithm:
             d = len(self.low)
             n = survivors(self.params)  # (a wide batch starts with 2W designs)
             self._pending = self.low + self.rng.random((n, d)) * (self.high - self.low)
+            if self.params.corners and d <= CORNER_GENES:
+                self._pending = np.vstack([self._pending, box_corners(self.low, self.high)])
         else:
             self._pending = self._offspring()
         return self._pending.copy()

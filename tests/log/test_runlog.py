@@ -213,11 +213,10 @@ def test_a_killed_run_leaves_a_log_readable_to_its_last_generation(tmp_path):
     # every logged generation is whole: its individuals were flushed with it
     per_generation = np.bincount([i["generation"] for i in record.individuals])
     params = params_for("suspga")
-    assert per_generation[0] == params.population
+    initial = params.population + 4  # and the box's corners
+    assert per_generation[0] == initial
     assert np.all(per_generation[1 : len(gens)] == params.offspring)
-    assert record.generations[-1]["evaluations"] == (
-        params.population + params.offspring * (len(gens) - 1)
-    )
+    assert record.generations[-1]["evaluations"] == (initial + params.offspring * (len(gens) - 1))
     status, out, _ = run(["report", str(log), "--out", str(tmp_path / "rep")])
     assert status == 0 and "cut short" in out
     for png in (tmp_path / "rep").glob("*.png"):

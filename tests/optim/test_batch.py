@@ -185,6 +185,6 @@ def test_the_batch_is_the_executors_width_unless_fixed(tmp_path):
     narrow, other_narrow = runs["1 thread"][0], runs["2 threads"][0]
     for key in ("best", "objective", "evaluations", "simulations", "rounds"):
         assert narrow[key] == other_narrow[key], key
-    # a wide generation: 2 x 6 initial designs, then 6 children a generation
+    # a wide generation: 2 x 6 initial designs and the box's 4 corners, then 6 children
     gens = runs["batch 6"][1].generations
-    assert [g["evaluations"] for g in gens[:3]] == [12, 18, 24]
+    assert [g["evaluations"] for g in gens[:3]] == [16, 22, 28]

@@ -95,6 +95,12 @@ def test_the_polish_is_a_default_of_suspga_mode_only_and_can_be_turned_off():
     assert not config.from_mapping(sine_mapping(ga={"polish": False})).ga.params.polish
 
 
+def test_the_corners_are_a_default_of_suspga_mode_only_and_can_be_turned_off():
+    assert config.from_mapping(sine_mapping()).ga.params.corners
+    assert not config.from_mapping(sine_mapping(ga={"mode": "gaot"})).ga.params.corners
+    assert not config.from_mapping(sine_mapping(ga={"corners": False})).ga.params.corners
+
+
 def test_the_polish_only_improves_and_is_counted():
     scen = config.from_mapping(sine_mapping(**PROBLEMS["optimum on a penalty kink"]))
     runs = {}

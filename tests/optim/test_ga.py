@@ -126,9 +126,11 @@ def test_elitism_keeps_the_best_and_the_cache_skips_known_designs(mode):
     result = run_ga(problem, params, np.random.default_rng(4), stop=StopRules(0, 0))
     best = [h.best for h in result.history]
     assert all(b2 <= b1 for b1, b2 in itertools.pairwise(best))
-    # generation 0 asks for the population, every later one for its children...
+    # generation 0 asks for the population (suspga: and the box's 4 corners), every
+    # later one for its children...
     children = params.offspring or params.population
-    assert result.evaluations == params.population + children * params.generations
+    initial = params.population + 4 * params.corners
+    assert result.evaluations == initial + children * params.generations
     # ...but elites and unchanged copies are not simulated again
     assert result.simulations < result.evaluations
     assert result.simulations == len(problem._cache)
@@ -152,17 +154,60 @@ def test_ga_ask_tell_protocol():
     ga = GeneticAlgorithm(SPACE.low, SPACE.high, params_for("suspga"), np.random.default_rng(0))
     n = params_for("suspga").population
     x = ga.ask()
-    assert x.shape == (n, 2)
+    assert x.shape == (n + 4, 2)  # and the box's four corners
     assert np.all((x >= SPACE.low) & (x <= SPACE.high))
     with pytest.raises(ValueError):
         ga.tell(np.zeros(3))
-    ga.tell(np.arange(float(n)))
+    ga.tell(np.arange(float(n + 4)))
     assert ga.best[1] == 0.0 and ga.generation == 0
     children = ga.ask()
     assert children.shape == (params_for("suspga").offspring, 2)
     ga.tell(np.full(len(children), 5.0))
     assert ga.generation == 1 and ga.population.shape == (n, 2)
     assert ga.best[1] == 0.0  # the best parent survived
+
+
+def test_the_initial_population_holds_the_box_corners_up_to_three_genes():
+    for d, corners in ((1, 2), (2, 4), (3, 8), (4, 0)):
+        low, high = np.zeros(d), np.arange(1.0, d + 1)
+        params = params_for("suspga", population=default_population("suspga", d))
+        x = GeneticAlgorithm(low, high, params, np.random.default_rng(0)).ask()
+        box = {tuple(c) for c in itertools.product(*zip(low, high, strict=True))}
+        assert len({tuple(row) for row in x} & box) == corners, d
+        assert len(x) == params.population + corners
+    # gaot mode: the report's random initial population only
+    x = GeneticAlgorithm(
+        np.zeros(2), np.ones(2), params_for("gaot"), np.random.default_rng(0)
+    ).ask()
+    assert len(x) == params_for("gaot").population
+    assert not {tuple(row) for row in x} & {(0.0, 0.0), (0.0, 1.0), (1.0, 0.0), (1.0, 1.0)}
+
+
+def test_a_narrow_basin_in_a_corner_is_found_from_every_seed():
+    """Two basins in the unit box: a broad bowl whose floor (1.0) is the corner (1, 1),
+    and a narrow one (0.5, 2 % of the box) in the corner (0, 1). Without the corners
+    in the initial population the GA settles in the broad bowl for some seeds."""
+    space = DesignSpace(("ks", "cs"), np.zeros(2), np.ones(2))
+
+    def evaluate(designs):
+        a, b = np.array([[d["ks"], d["cs"]] for d in designs]).T
+        f = np.minimum(1 + (a - 1) ** 2 + (b - 1) ** 2, 0.5 + 50 * (a**2 + (b - 1) ** 2))
+        return SimpleNamespace(metrics={"objective": f}, failure=(None,) * len(f))
+
+    found = {}
+    for corners in (False, True):
+        params = params_for("suspga", corners=corners)
+        found[corners] = [
+            run_ga(
+                CachedObjective(evaluate, space),
+                params,
+                np.random.default_rng(seed),
+                stop=STOP_DEFAULTS["suspga"],
+            ).objective
+            for seed in range(10)
+        ]
+    assert max(found[True]) == pytest.approx(0.5, abs=1e-12)
+    assert max(found[False]) > 0.9  # the test can tell: some seed missed the corner
 
 
 def _stats(g, best, mean, std):
@@ -254,7 +299,8 @@ def test_optimize_cli_json_reports_the_run(tmp_path):
     params = params_for("suspga")
     # two children a generation up to the polish, whose evaluations the log holds too
     gens = read_log(log).generations
-    ga_evaluations = params.population + params.offspring * (payload["generations"] - 1)
+    initial = params.population + 4  # and the box's corners
+    ga_evaluations = initial + params.offspring * (payload["generations"] - 1)
     assert gens[-2]["evaluations"] == ga_evaluations
     assert payload["evaluations"] == gens[-1]["evaluations"] > ga_evaluations
     # the same run again gives the same answer; progress went to stderr as plain lines
@@ -323,7 +369,9 @@ def test_steady_state_generation_keeps_a_distinct_population_that_never_worsens(
 
     run_ga(problem, params, np.random.default_rng(2), stop=StopRules(0, 0), on_generation=[watch])
     assert all(b2 <= b1 for b1, b2 in itertools.pairwise(best))
-    assert set(sizes) == {params.population} and set(distinct) == {params.population}
+    # the initial population and the box's four corners, then the best distinct mu
+    assert sizes[0] == distinct[0] == params.population + 4
+    assert set(sizes[1:]) == {params.population} and set(distinct[1:]) == {params.population}
 
 
 def test_quadratic_child_is_not_a_design_the_population_already_holds():
