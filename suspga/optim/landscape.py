@@ -110,13 +110,15 @@ def profile_search(
         (the best genes evaluated, their objective), ``start`` if nothing was better.
     """
     space = problem.space
-    best_u, best_f = space.normalise(np.asarray(start, float)), float(f_start)
+    best_x, best_f = np.array(start, dtype=float), float(f_start)
+    best_u = space.normalise(best_x)
 
     def value(u: np.ndarray) -> float:
-        nonlocal best_u, best_f
-        v = float(problem(space.denormalise(u[None, :]))[0])
+        nonlocal best_x, best_u, best_f
+        x = space.denormalise(u[None, :])
+        v = float(problem(x)[0])
         if v < best_f:
-            best_u, best_f = u.copy(), v
+            best_x, best_u, best_f = x[0], u.copy(), v
         return v if np.isfinite(v) else float(np.finfo(float).max)
 
     def line_min(func, centre: float, half: float) -> float:
@@ -142,7 +144,7 @@ def profile_search(
 
     search(0)
     search(1)
-    return space.denormalise(best_u), best_f
+    return best_x, best_f
 
 
 def _best_minima(values: np.ndarray, count: int) -> list[int]:
@@ -193,10 +195,13 @@ def compass_search(
     lengths or more tries the pairs in every round instead.
 
     Returns:
-        (the best genes, their objective).
+        (the best genes, their objective): the very array evaluated, or a copy of
+        ``start`` when nothing improved (so that the problem's cache holds it, bit for
+        bit; a round trip through the normalised coordinates may move it by an ulp).
     """
     space = problem.space
-    u, f = space.normalise(np.asarray(start, float)), float(f_start)
+    x, f = np.array(start, dtype=float), float(f_start)
+    u = space.normalise(x)
     lengths = max(1, width // (2 * space.dim))
     longer = min(2, lengths // 4)  # steps longer than h in a wide batch
     eye = np.eye(space.dim)
@@ -217,10 +222,11 @@ def compass_search(
         scale_of = np.repeat(scales, len(directions))
         moved = np.any(trial != u, axis=1)
         trial, scale_of = trial[moved], scale_of[moved]
-        values = problem(space.denormalise(trial)) if len(trial) else np.empty(0)
+        designs = space.denormalise(trial)
+        values = problem(designs) if len(trial) else np.empty(0)
         k = int(np.argmin(values)) if len(values) else -1
         if k >= 0 and values[k] < f:
-            u, f, h = trial[k], float(values[k]), float(scale_of[k])
+            x, u, f, h = designs[k], trial[k], float(values[k]), float(scale_of[k])
             if directions is across:
                 h = min(2.0 * h, step)
             directions = axes
@@ -228,7 +234,7 @@ def compass_search(
             directions = across  # the same steps across two genes, then halve
         else:
             h, directions = float(scales[-1]) / 2.0, axes
-    return space.denormalise(u), f
+    return x, f
 
 
 def _lengths(h: float, longer: int, m: int, min_step: float) -> np.ndarray:

@@ -8,7 +8,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from suspga.optim.landscape import compass_search, landscape
+from suspga.optim.landscape import compass_search, landscape, profile_search
 from suspga.optim.problem import CachedObjective, DesignSpace
 
 SPACE = DesignSpace(("ks", "cs"), np.array([40000.0, 10000.0]), np.array([170000.0, 140000.0]))
@@ -97,3 +97,28 @@ def test_the_diagonal_compass_search_follows_a_ridge_the_axes_cannot():
     u = SPACE.normalise(found[True][0])
     np.testing.assert_allclose(u, [0.8, 0.8], atol=1e-5)
     assert found[True][1] == pytest.approx(1.0, abs=1e-4)
+
+
+def test_a_polish_that_improves_nothing_returns_the_start_bit_for_bit():
+    """The study looks its final design up in the cache by its exact bytes; a start whose
+    round trip through the normalised coordinates moves it by an ulp (this one, found
+    when a wide run's polish confirmed its best) must come back unchanged."""
+    space = DesignSpace(("ks", "cs"), np.array([10000.0, 500.0]), np.array([80000.0, 6000.0]))
+    start = np.array([14804.956141739181, 2262.6448776970587])
+    assert not np.array_equal(space.denormalise(space.normalise(start)), start)
+    bowl = {"ks": start[0], "cs": start[1]}
+
+    def evaluate(designs):
+        f = np.array([sum(((d[k] - v) / v) ** 2 for k, v in bowl.items()) for d in designs])
+        return SimpleNamespace(metrics={"objective": f}, failure=(None,) * len(f))
+
+    for search in (
+        lambda p: compass_search(p, start, 0.0, step=0.02, min_step=1e-3, width=32),
+        lambda p: compass_search(p, start, 0.0, step=0.02, min_step=1e-3, diagonals=True),
+        lambda p: profile_search(p, start, 0.0, width=0.05),
+    ):
+        problem = CachedObjective(evaluate, space)
+        problem(start[None, :])
+        x, f = search(problem)
+        assert x.tobytes() == start.tobytes() and f == 0.0
+        assert problem.lookup(x) is not None
