@@ -25,10 +25,10 @@ import numpy as np
 import yaml
 
 from suspga import config
+from suspga.ride.objectives import PAPER_ALPHA
 
 ROOT = Path(__file__).resolve().parent.parent
 SOREL = ROOT / "tests" / "data" / "sorel_profile_1.txt"
-PAPER_ALPHA = (3.0, 100.0, 100.0, 1000.0, 10000.0)
 # a weighted pair's first weight: each metric's size on a typical car, so terms compare
 SCALE = {
     "wk_rms_body_accel": 1.0,
