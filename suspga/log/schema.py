@@ -39,7 +39,10 @@ SCHEMAS: dict[str, dict] = {
             },
             "polish": {
                 "type": "boolean",
-                "description": "the final polish's generation (absent in older logs)",
+                "description": (
+                    "a polish round's generation: the final polish, or a wide run's"
+                    " check of a stall (absent in older logs)"
+                ),
             },
             "best_genes": _GENES,
         },

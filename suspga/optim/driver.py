@@ -10,7 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from suspga.optim.ga import GAParams, GAState, GeneticAlgorithm, children, is_wide
-from suspga.optim.landscape import compass_search
+from suspga.optim.landscape import compass_certifies, compass_search
 from suspga.optim.problem import CachedObjective
 from suspga.optim.termination import (
     Converged,
@@ -49,7 +49,9 @@ class StopRules:
     stall_rtol: float = 1e-5
     model_rtol: float = 0.0
 
-    def rules(self, max_generations: int, wide_children: int = 0) -> list[StopRule]:
+    def rules(
+        self, max_generations: int, wide_children: int = 0, checked: bool = False
+    ) -> list[StopRule]:
         """The rules for a run of ``max_generations``.
 
         Args:
@@ -58,6 +60,9 @@ class StopRules:
                 narrow GA): the stall window then spans WIDE_STALL_CHILDREN children,
                 ⌈40 / W⌉ generations, but no fewer than MIN_STALL_GENERATIONS (nor
                 more than ``stall_generations``).
+            checked: the run checks a stall with one round of its polish
+                (:func:`run_ga`): that round is the window's last generation, so the
+                rule fires one generation sooner (but after one at least).
         """
         rules: list[StopRule] = [MaxGenerations(max_generations)]
         if self.converge_rtol > 0:
@@ -67,6 +72,8 @@ class StopRules:
             if wide_children > 0:
                 wide = math.ceil(WIDE_STALL_CHILDREN / wide_children)
                 window = min(window, max(MIN_STALL_GENERATIONS, wide))
+            if checked:
+                window = max(1, window - 1)
             rules.append(Stalled(window, self.stall_rtol))
         return rules
 
@@ -124,7 +131,15 @@ def run_ga(
     clock: Callable[[], float] = time.perf_counter,
     resume: tuple[GAState, Sequence[GenerationStats]] | None = None,
 ) -> GAResult:
-    """Runs the GA until a stopping rule fires.
+    """Runs the GA until a stopping rule fires, then polishes its best design.
+
+    A wide run whose polish certifies the best in one round (``compass_certifies``:
+    every direction at four step lengths in one batch) checks each stall with that
+    round: the stall window is one generation shorter, the round is logged as a
+    polish generation, and the run ends there if the round improves the best by no
+    more than ``stop.stall_rtol`` (it was the polish), else the GA goes on with the
+    design it found. So a converged wide run costs one round less and a run that
+    stalled short of a minimum is not stopped there.
 
     Args:
         problem: the cached objective over the design space.
@@ -142,19 +157,16 @@ def run_ga(
     """
     ga = GeneticAlgorithm(problem.space.low, problem.space.high, params, rng)
     wide_children = children(params) if is_wide(params) else 0
-    rules = [*stop.rules(params.generations, wide_children), *extra_rules]
+    # a batch in which one polish round certifies the best checks each stall with it
+    checked = bool(
+        params.polish
+        and wide_children
+        and stop.stall_generations > 0
+        and compass_certifies(problem.space.dim, params.batch, POLISH_DIAGONALS)
+    )
+    rules = [*stop.rules(params.generations, wide_children, checked), *extra_rules]
     history: list[GenerationStats] = []
     start = clock()
-    reason = None
-    if resume is not None:
-        state, previous = resume
-        ga.restore(state)
-        history = list(previous)
-        start -= history[-1].elapsed_s
-        if history[-1].polish:  # it ended: a rule stopped the generation before its polish
-            reason = first_reason(rules, history[:-1]) or "model_converged"
-        else:
-            reason = first_reason(rules, history) or _model_converged(ga, stop.model_rtol)
 
     def record(polish: bool = False) -> None:
         """Appends the generation just made to the history and reports it."""
@@ -174,11 +186,47 @@ def run_ga(
         for callback in on_generation:
             callback(stats, ga)
 
+    def verdict() -> str | None:
+        """Why the run stops after the generation just recorded (None: it goes on). A
+        stall is first checked by the polish's first round, logged as a generation,
+        which ends the run if it improves nothing."""
+        reason = first_reason(rules, history) or _model_converged(ga, stop.model_rtol)
+        if reason == "stalled" and checked:
+            best_x, best_f = ga.best
+            ga.adopt(
+                *compass_search(
+                    problem,
+                    best_x,
+                    best_f,
+                    step=POLISH_STEP,
+                    min_step=POLISH_MIN_STEP,
+                    width=params.batch,
+                    diagonals=POLISH_DIAGONALS,
+                    rounds=1,
+                )
+            )
+            record(polish=True)
+            reason = _after_check(rules, history, stop.stall_rtol)
+        return reason
+
+    reason = None
+    if resume is not None:
+        state, previous = resume
+        ga.restore(state)
+        history = list(previous)
+        start -= history[-1].elapsed_s
+        if history[-1].polish:  # a polish round: it ended the run, unless a check improved
+            before = first_reason(rules, history[:-1])
+            reason = before or "model_converged"
+            if checked and before == "stalled":
+                reason = _after_check(rules, history, stop.stall_rtol)
+        else:
+            reason = verdict()
     while reason is None:
         x = ga.ask()
         ga.tell(problem(x))
         record()
-        reason = first_reason(rules, history) or _model_converged(ga, stop.model_rtol)
+        reason = verdict()
     best_x, best_f = ga.best
     polished = bool(history) and history[-1].polish
     if params.polish and reason in POLISHED_STOPS and np.isfinite(best_f) and not polished:
@@ -205,6 +253,16 @@ def run_ga(
         batch=params.batch,
         wall_s=clock() - start,
     )
+
+
+def _after_check(rules: Sequence[StopRule], history: Sequence[GenerationStats], rtol: float):
+    """The stop reason after a stall's check (the last of ``history``): ``"stalled"``
+    if it improved the best by no more than ``rtol`` * |best| (it was then the polish),
+    else whatever the rules say of it (the run goes on, None, unless one stops it)."""
+    check, before = history[-1], history[-2]
+    if before.best - check.best <= rtol * abs(check.best):
+        return "stalled"
+    return first_reason(rules, history)
 
 
 def _model_converged(ga: GeneticAlgorithm, rtol: float) -> str | None:

@@ -83,6 +83,10 @@ class GAParams:
             2W survivors (:func:`survivors`) and as many initial designs, a stall
             window of 40 children (``StopRules.rules``), and a polish that tries
             several step lengths per round; so sequential rounds fall as W grows.
+            When one polish round certifies the best (``landscape.compass_certifies``:
+            W >= 32 for two genes), that round is the stall window's last generation:
+            the run ends if it improves nothing, else the GA goes on
+            (``optim.driver.run_ga``).
             W up to ``offspring`` (1 or 2 by default) is the narrow GA, unchanged;
             gaot mode ignores it.
         corners: the initial population also holds the box's 2^d corners (up to

@@ -169,6 +169,7 @@ def compass_search(
     min_step: float = 1e-9,
     width: int = 1,
     diagonals: bool = False,
+    rounds: int | None = None,
 ) -> tuple[np.ndarray, float]:
     """A bound-aware compass (pattern) search in normalised coordinates: from the
     point, try each gene up and down by ``step`` of its range (clipped onto the
@@ -194,6 +195,10 @@ def compass_search(
     that lowering one gene alone crosses. A batch with room for every direction at two
     lengths or more tries the pairs in every round instead.
 
+    ``rounds``: stop after this many rounds (None: when the step falls below
+    ``min_step``); a width for which :func:`compass_certifies` holds needs one round
+    to show that nothing near the point is better.
+
     Returns:
         (the best genes, their objective): the very array evaluated, or a copy of
         ``start`` when nothing improved (so that the problem's cache holds it, bit for
@@ -202,21 +207,12 @@ def compass_search(
     space = problem.space
     x, f = np.array(start, dtype=float), float(f_start)
     u = space.normalise(x)
-    lengths = max(1, width // (2 * space.dim))
+    axes, across, lengths = _pattern(space.dim, width, diagonals)
     longer = min(2, lengths // 4)  # steps longer than h in a wide batch
-    eye = np.eye(space.dim)
-    axes = np.vstack([eye, -eye])
-    pairs = [eye[i] * a + eye[j] * b
-             for i in range(space.dim) for j in range(i + 1, space.dim)
-             for a in (1, -1) for b in (1, -1)]  # fmt: skip
-    across = np.array(pairs) if diagonals and pairs else None
-    if across is not None and width // (len(axes) + len(across)) >= 2:
-        # a batch wide enough for every direction at two lengths or more: all at once
-        axes, across = np.vstack([axes, across]), None
-        lengths = width // len(axes)
-        longer = min(2, lengths // 4)
     h, directions = step, axes
-    while h >= min_step:
+    left = np.inf if rounds is None else rounds
+    while h >= min_step and left > 0:
+        left -= 1
         scales = _lengths(h, longer, lengths, min_step)
         trial = np.clip(u + (scales[:, None, None] * directions).reshape(-1, space.dim), 0.0, 1.0)
         scale_of = np.repeat(scales, len(directions))
@@ -235,6 +231,35 @@ def compass_search(
         else:
             h, directions = float(scales[-1]) / 2.0, axes
     return x, f
+
+
+def compass_certifies(dim: int, width: int, diagonals: bool) -> bool:
+    """Whether a :func:`compass_search` of this batch ``width`` over ``dim`` genes ends
+    after one round that improves nothing: every direction (and pair, with
+    ``diagonals``) at four step lengths or more in one batch, its lengths reaching the
+    last halving (:func:`_lengths`). Such a round is a certificate: nothing within the
+    polish's steps of the point is better (two genes with diagonals: width 32 or more)."""
+    _, across, lengths = _pattern(dim, width, diagonals)
+    return across is None and lengths >= 4
+
+
+def _pattern(dim: int, width: int, diagonals: bool) -> tuple[np.ndarray, np.ndarray | None, int]:
+    """A compass search's directions in normalised coordinates: (the directions a round
+    tries, (2d, d) or with every pair at once (2d^2, d); the pairs' (2d(d-1), d)
+    directions for a round of their own, or None; step lengths per round), for a batch
+    of ``width`` designs (:func:`compass_search`)."""
+    eye = np.eye(dim)
+    axes = np.vstack([eye, -eye])
+    lengths = max(1, width // (2 * dim))
+    pairs = [eye[i] * a + eye[j] * b
+             for i in range(dim) for j in range(i + 1, dim)
+             for a in (1, -1) for b in (1, -1)]  # fmt: skip
+    across = np.array(pairs) if diagonals and pairs else None
+    if across is not None and width // (len(axes) + len(across)) >= 2:
+        # a batch wide enough for every direction at two lengths or more: all at once
+        axes, across = np.vstack([axes, across]), None
+        lengths = width // len(axes)
+    return axes, across, lengths
 
 
 def _lengths(h: float, longer: int, m: int, min_step: float) -> np.ndarray:

@@ -26,8 +26,10 @@ class GenerationStats:
         simulations: rollouts actually run so far (cumulative).
         elapsed_s: wall time since the start, s.
         rounds: sequential evaluation rounds so far (cumulative; 0 in older logs).
-        polish: the GA's final polish (``GAParams.polish``) made this one, after the
-            stop rule fired on the one before.
+        polish: the GA's polish (``GAParams.polish``) made this one, after the stop
+            rule fired on the one before: the final polish, or in a wide run the one
+            round that checks a stall (``optim.driver.run_ga``), after which the GA
+            goes on if it improved.
     """
 
     generation: int

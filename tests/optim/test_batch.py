@@ -18,7 +18,7 @@ from suspga.cli import main
 from suspga.log.reader import read_log
 from suspga.optim.driver import STOP_DEFAULTS, StopRules, run_ga
 from suspga.optim.ga import GeneticAlgorithm, children, params_for
-from suspga.optim.landscape import compass_search
+from suspga.optim.landscape import compass_certifies, compass_search
 from suspga.optim.problem import CachedObjective, DesignSpace
 from suspga.optim.termination import Stalled
 from suspga.sim.rollout import default_threads
@@ -157,6 +157,87 @@ def test_the_stall_window_counts_children_not_generations():
     assert window(3) == 12  # nor more than the narrow GA's
     narrow = dataclasses.replace(rules, stall_generations=2)
     assert [r.generations for r in narrow.rules(100, 32) if isinstance(r, Stalled)] == [2]
+    # a run that checks a stall with a polish round: that round is the window's last
+    (checked,) = [r for r in rules.rules(100, 32, checked=True) if isinstance(r, Stalled)]
+    assert checked.generations == 1
+
+
+@pytest.mark.parametrize("diagonals", [False, True])
+def test_a_polish_certifies_in_one_round_exactly_when_compass_certifies_says_so(diagonals):
+    """At a minimum nothing improves: the search ends after one round for exactly the
+    widths ``compass_certifies`` names (every direction at four lengths at least)."""
+    f, _ = OBJECTIVES["curved valley"]
+    start = np.array([105000.0, 75000.0])  # the valley's minimum
+    certified = []
+    for width in (1, 2, 8, 15, 16, 24, 31, 32, 40, 64):
+        problem = as_problem(f)
+        compass_search(
+            problem, start, 1.0, step=0.02, min_step=0.001, width=width, diagonals=diagonals
+        )
+        assert (problem.rounds == 1) == compass_certifies(2, width, diagonals), width
+        if problem.rounds == 1:
+            certified.append(width)
+    assert certified[0] == (16 if not diagonals else 32)  # 4 lengths x 4 or 8 directions
+
+
+def _records(problem: CachedObjective) -> list[tuple]:
+    """Every design ``problem`` simulates from now on, in order (a listener)."""
+    fresh: list[tuple] = []
+    problem.listeners.append(
+        lambda records: fresh.extend(
+            (r.genes, r.objective, dict(r.metrics), r.failure) for r in records if not r.cached
+        )
+    )
+    return fresh
+
+
+def _improved(before, after) -> bool:
+    return before.best - after.best > STOP_DEFAULTS["suspga"].stall_rtol * abs(after.best)
+
+
+@pytest.mark.parametrize("name", sorted(OBJECTIVES))
+def test_a_wide_run_checks_each_stall_with_one_polish_round(name):
+    """At W = 32 a generation that does not improve is followed by one polish round (a
+    certificate, ``compass_certifies``): the run ends there if that round improves
+    nothing, else the GA goes on from the design it found. A run resumed after any
+    generation, a check included, is the uninterrupted run."""
+    f, minimum = OBJECTIVES[name]
+    params = params_for("suspga", batch=32)
+    stop = STOP_DEFAULTS["suspga"]
+    went_on = 0
+    for seed in range(4):
+        problem = as_problem(f)
+        fresh = _records(problem)
+        states, counts = [], []
+
+        def keep(stats, ga, fresh=fresh, states=states, counts=counts):
+            states.append(ga.snapshot())
+            counts.append(len(fresh))
+
+        whole = run_ga(problem, params, np.random.default_rng(seed), stop=stop,
+                       on_generation=[keep])  # fmt: skip
+        h = whole.history
+        assert whole.objective <= minimum * 1.005 and whole.stop_reason == "stalled"
+        assert h[-1].polish and not _improved(h[-2], h[-1])  # the last check found nothing
+        assert h[-1].rounds == h[-2].rounds + 1  # in one round
+        for k in range(1, len(h)):
+            if h[k].polish:  # a check follows a generation that improved nothing
+                assert not h[k - 1].polish and not _improved(h[k - 2], h[k - 1])
+                if k < len(h) - 1:  # a check that improved: the GA went on
+                    assert _improved(h[k - 1], h[k])
+                    went_on += 1
+        for k in range(len(h) - 1):  # resumed after generation k, whatever it was
+            again = as_problem(f)
+            again.preload(fresh[: counts[k]], evaluations=h[k].evaluations,
+                          simulations=h[k].simulations, rounds=h[k].rounds)  # fmt: skip
+            resumed = run_ga(again, params, np.random.default_rng(seed), stop=stop,
+                             resume=(states[k], h[: k + 1]))  # fmt: skip
+            assert resumed.objective == whole.objective and resumed.rounds == whole.rounds
+            np.testing.assert_array_equal(resumed.best, whole.best)
+            assert [dataclasses.replace(g, elapsed_s=0) for g in resumed.history] == [
+                dataclasses.replace(g, elapsed_s=0) for g in h
+            ], (seed, k)
+    assert went_on > 0  # some check improved and the GA went on
 
 
 def test_the_batch_is_the_executors_width_unless_fixed(tmp_path):
