@@ -86,6 +86,7 @@ class Progress:
             f"std {stats.std:.3g}  evals {stats.evaluations}  sims {stats.simulations}  "
             f"elapsed {_clock(stats.elapsed_s)}  "
             f"ETA {_clock(eta) if math.isfinite(eta) else '   -'}"
+            + ("  (polish)" if stats.polish else "")
         )
         if self.tty:
             width = 20

@@ -314,6 +314,8 @@ def test_optimize_cli_json_reports_the_run(tmp_path):
     assert again["best"] == payload["best"] and again["objective"] == payload["objective"]
     assert err.getvalue().count("\n") == payload["generations"] + 1
     assert err.getvalue().startswith("gen    0/6")
+    lines = err.getvalue().splitlines()  # the polish's generation says so
+    assert lines[-1].endswith("(polish)") and not any("polish" in line for line in lines[:-1])
 
 
 def test_optimize_cli_table_and_flag_errors():
