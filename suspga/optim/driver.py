@@ -24,7 +24,8 @@ from suspga.optim.termination import (
 
 # a wide batch's stall window: as many generations as hold this many children (the
 # narrow GA's window before its polish stepped across genes: 20 generations of 2), but
-# at least MIN_STALL_GENERATIONS (measured: docs/optimisation.md)
+# at least MIN_STALL_GENERATIONS, the last of them a polish round where one round
+# certifies the best (run_ga; measured: docs/optimisation.md)
 WIDE_STALL_CHILDREN, MIN_STALL_GENERATIONS = 40, 2
 
 
@@ -255,7 +256,9 @@ def run_ga(
     )
 
 
-def _after_check(rules: Sequence[StopRule], history: Sequence[GenerationStats], rtol: float):
+def _after_check(
+    rules: Sequence[StopRule], history: Sequence[GenerationStats], rtol: float
+) -> str | None:
     """The stop reason after a stall's check (the last of ``history``): ``"stalled"``
     if it improved the best by no more than ``rtol`` * |best| (it was then the polish),
     else whatever the rules say of it (the run goes on, None, unless one stops it)."""
