@@ -193,19 +193,7 @@ def run_ga(
         which ends the run if it improves nothing."""
         reason = first_reason(rules, history) or _model_converged(ga, stop.model_rtol)
         if reason == "stalled" and checked:
-            best_x, best_f = ga.best
-            ga.adopt(
-                *compass_search(
-                    problem,
-                    best_x,
-                    best_f,
-                    step=POLISH_STEP,
-                    min_step=POLISH_MIN_STEP,
-                    width=params.batch,
-                    diagonals=POLISH_DIAGONALS,
-                    rounds=1,
-                )
-            )
+            ga.adopt(*_polish(problem, params.batch, *ga.best, step=POLISH_STEP, rounds=1))
             record(polish=True)
             reason = _after_check(rules, history, stop.stall_rtol)
         return reason
@@ -232,15 +220,8 @@ def run_ga(
     polished = bool(history) and history[-1].polish
     if params.polish and reason in POLISHED_STOPS and np.isfinite(best_f) and not polished:
         # logged as one more generation, so that the log's counts are the run's
-        best_x, best_f = compass_search(
-            problem,
-            best_x,
-            best_f,
-            step=POLISH_MIN_STEP if reason == "model_converged" else POLISH_STEP,
-            min_step=POLISH_MIN_STEP,
-            width=max(1, params.batch),
-            diagonals=POLISH_DIAGONALS,
-        )
+        step = POLISH_MIN_STEP if reason == "model_converged" else POLISH_STEP
+        best_x, best_f = _polish(problem, params.batch, best_x, best_f, step=step)
         ga.adopt(best_x, best_f)
         record(polish=True)
     return GAResult(
@@ -256,16 +237,38 @@ def run_ga(
     )
 
 
+def _polish(
+    problem: CachedObjective,
+    batch: int,
+    x: np.ndarray,
+    f: float,
+    *,
+    step: float,
+    rounds: int | None = None,
+) -> tuple[np.ndarray, float]:
+    """The GA's polish from (x (d,), f): a compass search from ``step`` down to
+    POLISH_MIN_STEP of each gene's range, in batches of the run's width, at most
+    ``rounds`` rounds (None: to its end)."""
+    return compass_search(
+        problem,
+        x,
+        f,
+        step=step,
+        min_step=POLISH_MIN_STEP,
+        width=max(1, batch),
+        diagonals=POLISH_DIAGONALS,
+        rounds=rounds,
+    )
+
+
 def _after_check(
     rules: Sequence[StopRule], history: Sequence[GenerationStats], rtol: float
 ) -> str | None:
     """The stop reason after a stall's check (the last of ``history``): ``"stalled"``
-    if it improved the best by no more than ``rtol`` * |best| (it was then the polish),
-    else whatever the rules say of it (the run goes on, None, unless one stops it)."""
-    check, before = history[-1], history[-2]
-    if before.best - check.best <= rtol * abs(check.best):
-        return "stalled"
-    return first_reason(rules, history)
+    if it improved on the generation before it by no more than ``rtol`` * |best| (the
+    stall rule over one generation: it was then the polish), else whatever the rules
+    say of it (the run goes on, None, unless one stops it)."""
+    return Stalled(1, rtol).check(history) or first_reason(rules, history)
 
 
 def _model_converged(ga: GeneticAlgorithm, rtol: float) -> str | None:
