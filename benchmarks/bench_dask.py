@@ -18,7 +18,6 @@ Run: python benchmarks/bench_dask.py [SCENARIO] [--repeat 3] [--batch W] [--late
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import statistics
 import sys
 import time
@@ -27,10 +26,9 @@ from pathlib import Path
 import numpy as np
 from _timing import Report
 
-from suspga import config
+import suspga
 from suspga.sim.evaluation import Evaluator
 from suspga.sim.executors import DaskExecutor
-from suspga.study import run_study
 
 ROOT = Path(__file__).resolve().parent.parent
 EXECUTORS = ("local", "dask-local:2")
@@ -49,19 +47,18 @@ def main() -> None:
         return
     name = "dask" + (f"-batch{args.batch}" if args.batch else "")
     out = Report(name, "python benchmarks/bench_dask.py " + " ".join(sys.argv[1:]))
-    scen = config.load(args.scenario)
-    params = dataclasses.replace(scen.ga.params, batch=args.batch)
+    scen = suspga.load(args.scenario)
+    batch = args.batch or None
     run_s = {e: [] for e in EXECUTORS}
     whole_s = {e: [] for e in EXECUTORS}
     answers = {}
     for _ in range(args.repeat):
         for executor in EXECUTORS:
             t0 = time.perf_counter()
-            study = run_study(scen, params, scen.ga.seed, stop=scen.ga.stop, executor=executor)
+            r = suspga.optimize(scen, batch=batch, executor=executor)
             whole_s[executor].append(time.perf_counter() - t0)
-            run_s[executor].append(study.result.wall_s)
-            r = study.result
-            answers[executor] = (study.design, r.objective, r.simulations, r.rounds, r.batch)
+            run_s[executor].append(r.wall_s)
+            answers[executor] = (r.best, r.objective, r.simulations, r.rounds, r.settings.batch)
     assert answers["local"] == answers["dask-local:2"], answers
     _, objective, simulations, rounds, batch = answers["local"]
     out.print(
@@ -102,7 +99,7 @@ def _median_ms(call, n: int = 40) -> float:
 def latency(args) -> None:
     """One round's parts on dask-local:2 against the local evaluator (``--latency``)."""
     out = Report("dask-latency", "python benchmarks/bench_dask.py " + " ".join(sys.argv[1:]))
-    scen = config.load(args.scenario)
+    scen = suspga.load(args.scenario)
     rng = np.random.default_rng(0)
     genes = scen.genes
     low, high = np.array([g.low for g in genes]), np.array([g.high for g in genes])

@@ -27,7 +27,6 @@ Run: python benchmarks/bench_defaults.py [SCENARIO ...] [--suite] [--seeds 10] [
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import json
 import statistics
 import sys
@@ -36,18 +35,18 @@ from pathlib import Path
 
 from _timing import Report
 
-from suspga import config
-from suspga.optim.landscape import landscape
+import suspga
+from suspga.config.scenario import Scenario
 from suspga.optim.problem import CachedObjective, DesignSpace
+from suspga.reference.landscape import landscape
 from suspga.sim.evaluation import Evaluator
-from suspga.study import run_study
 
 DEFAULT_SCENARIOS = ("scenarios/paper_pa42.yaml", "scenarios/paper_sine.yaml")
 PROBLEMS = Path(__file__).resolve().parent / "problems"
 WITHIN = 0.005  # 0.5 %
 
 
-def truth(scen: config.Scenario, grid: int) -> float:
+def truth(scen: Scenario, grid: int) -> float:
     """The landscape optimum's objective."""
     with Evaluator(scen) as ev:
         problem = CachedObjective(ev.evaluate, DesignSpace.from_genes(scen.genes))
@@ -55,7 +54,7 @@ def truth(scen: config.Scenario, grid: int) -> float:
 
 
 def problem_truth(
-    out: Report, path: Path, scen: config.Scenario, recorded: dict, grid: int
+    out: Report, path: Path, scen: Scenario, recorded: dict, grid: int
 ) -> float | None:
     """The recorded truth of a suite problem, else a two-gene scenario's landscape."""
     if path.stem in recorded and path.resolve().parent == PROBLEMS:
@@ -78,7 +77,7 @@ def widths_table(out: Report, paths: list[Path], recorded: dict, args) -> None:
     """Rounds per batch width over the two-gene problems (``--widths``)."""
     per_width = {w: {"within": 0, "runs": 0, "to": [], "stop": [], "sims": []} for w in args.widths}
     for path in paths:
-        scen = config.load(path)
+        scen = suspga.load(path)
         if len(scen.genes) != 2:
             continue
         f_star = problem_truth(out, path, scen, recorded, args.grid)
@@ -86,8 +85,7 @@ def widths_table(out: Report, paths: list[Path], recorded: dict, args) -> None:
         for w in args.widths:
             rows = []
             for seed in range(args.seeds):
-                params = dataclasses.replace(scen.ga.params, batch=w)
-                r = run_study(scen, params, seed, stop=scen.ga.stop).result
+                r = suspga.optimize(scen, seed=seed, batch=w)
                 reached = [g.rounds for g in r.history if g.best <= f_star * (1 + WITHIN)]
                 rows.append((r.objective / f_star - 1.0, reached[0] if reached else None, r))
             within = sum(e <= WITHIN for e, _, _ in rows)
@@ -148,7 +146,7 @@ def main() -> None:
         return
     summary = []
     for path in paths:
-        scen = config.load(path)
+        scen = suspga.load(path)
         f_star = problem_truth(out, path, scen, recorded, args.grid)
         if f_star is None:
             continue
@@ -158,18 +156,15 @@ def main() -> None:
         )
         rows = []
         for seed in range(args.seeds):
-            ga = dataclasses.replace(scen.ga, seed=seed)
-            if args.no_polish:
-                ga = dataclasses.replace(ga, params=dataclasses.replace(ga.params, polish=False))
+            run = suspga.edit(scen, {"ga.polish": False}) if args.no_polish else scen
             t0 = time.perf_counter()
-            study = run_study(scen, ga.params, seed, stop=ga.stop)
+            r = suspga.optimize(run, seed=seed)
             wall = time.perf_counter() - t0
-            r = study.result
             excess = r.objective / f_star - 1.0
             rows.append((excess, r.simulations))
             out.print(
                 f"  {seed:>4} {100 * excess:9.3f} {r.simulations:>5} {r.evaluations:>6} "
-                f"{r.history[-1].generation:>5} {wall:7.2f}  {r.stop_reason}"
+                f"{r.generations:>5} {wall:7.2f}  {r.stop_reason}"
             )
         within = sum(e <= WITHIN for e, _ in rows)
         median = statistics.median(s for _, s in rows)

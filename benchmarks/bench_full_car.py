@@ -24,9 +24,9 @@ import time
 import numpy as np
 from _timing import Report
 
+import suspga
 from suspga import config
 from suspga.sim.evaluation import Evaluator
-from suspga.study import run_pareto_study
 
 TOL = 0.005
 
@@ -106,15 +106,15 @@ def packing(
 
 def study(scen: config.Scenario, out: Report) -> None:
     t0 = time.perf_counter()
-    result = run_pareto_study(scen, scen.pareto)
+    r = suspga.optimize(scen)
     wall = time.perf_counter() - t0
-    r, spec = result.result, scen.pareto
-    extra = result.weighted["simulations"] if result.weighted else 0
+    spec = scen.pareto
+    extra = r.weighted_optimum["simulations"] if r.weighted_optimum else 0
     out.print(
         f"study (suspga optimize: NSGA-II, population {spec.population}, {spec.generations} "
         f"generations, seed {spec.seed}, then the weighted-sum polish): {wall:.1f} s end to "
         f"end; NSGA-II {r.wall_s:.1f} s for {r.simulations} simulations, polish {extra} more; "
-        f"front of {len(r.genes)} designs"
+        f"front of {len(r.front)} designs"
     )
 
 
@@ -129,7 +129,7 @@ def main() -> None:
     parser.add_argument("--no-study", action="store_true")
     parser.add_argument("--docs", action="store_true", help="also write docs/performance.md")
     args = parser.parse_args()
-    scen = config.load(args.scenario)
+    scen = suspga.load(args.scenario)
     out = Report("full-car", "python benchmarks/bench_full_car.py " + " ".join(sys.argv[1:]))
     rng = np.random.default_rng(15)
     genes = scen.genes

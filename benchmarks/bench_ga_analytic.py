@@ -4,7 +4,7 @@ Median number of distinct designs evaluated until the best is within 0.5 % of th
 known optimum, over seeds 0..N-1 (counted design by design, as a serial run would
 stop), for suspga's defaults (steady state: population 8, two children, one of them
 the quadratic-approximation child) against the generational GA with the quadratic
-child (population 10, session 3's default), the generational GA without it
+child (population 10), the generational GA without it
 (population 12) and gaot mode:
 
 - bowl: an anisotropic quadratic, minimum inside the box (f* = 1);

@@ -18,10 +18,9 @@ from pathlib import Path
 
 from _timing import add_timer  # benchmarks/ is the script folder, on sys.path when run
 
-from suspga import config
+import suspga
 from suspga.log import writer as runlog
 from suspga.sim import evaluation
-from suspga.study import run_study
 
 LOG_COST = {"log": 0.0}  # seconds spent in the log's own code in the logged runs
 
@@ -38,7 +37,7 @@ def main() -> None:
     parser.add_argument("scenario", nargs="?", default=str(ROOT / "scenarios" / "paper_pa42.yaml"))
     parser.add_argument("--rounds", type=int, default=3)
     args = parser.parse_args()
-    scen = config.load(args.scenario)
+    scen = suspga.load(args.scenario)
     times = {"no log": [], "log": []}
     cpu = {"no log": [], "log": []}
     inside = []
@@ -48,16 +47,14 @@ def main() -> None:
             for label in ("no log", "log"):
                 path = Path(folder) / f"run{r}.mcap" if label == "log" else None
                 t0, c0 = time.perf_counter(), time.process_time()
-                study = run_study(
-                    scen, scen.ga.params, scen.ga.seed, stop=scen.ga.stop, log_path=path
-                )
+                study = suspga.optimize(scen, log=path)
                 times[label].append(time.perf_counter() - t0)
                 cpu[label].append(time.process_time() - c0)
                 if path is not None:
                     size = path.stat().st_size
                     inside.append(LOG_COST["log"] / times[label][-1])
                 LOG_COST["log"] = 0.0
-        sims = study.result.simulations
+        sims = study.simulations
     best = {k: min(v) for k, v in times.items()}
     print(f"{scen.name}: {sims} simulations per run, {args.rounds} interleaved rounds")
     for label, t in best.items():

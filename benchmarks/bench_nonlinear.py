@@ -6,7 +6,7 @@ that hold the scipy reference, and the shipped pothole study (a benchmark, not a
    (joint damping, no stops, a linear tyre), interleaved repeats, medians; us per
    car-step and their ratio.
 2. Timesteps: for each integrator and timestep, the worst disagreement with the
-   scipy reference (``nonlinear_reference.agreement``: 1.0 is the tolerance, 0.5 % or
+   scipy reference (``reference.nonlinear.agreement``: 1.0 is the tolerance, 0.5 % or
    4 samples of a time) over five designs (the middle of the bounds and four seeded
    ones) at every speed; the largest timestep that holds per integrator.
 3. The study: ``suspga optimize`` as a user runs it (defaults, stop rules on).
@@ -25,12 +25,12 @@ import time
 import numpy as np
 from _timing import Report
 
+import suspga
 from suspga import config
 from suspga.config.components import section_keys
+from suspga.reference import nonlinear as nr
 from suspga.sim.evaluation import Evaluator
-from suspga.study import run_study
 from suspga.vehicles import KINDS
-from suspga.vehicles import nonlinear_reference as nr
 
 
 def linear_twin(scen: config.Scenario, cs: float) -> config.Scenario:
@@ -127,15 +127,14 @@ def sweep(scen: config.Scenario, designs: list[dict], steps: list[float], out: R
 
 def study(scen: config.Scenario, out: Report) -> None:
     t0 = time.perf_counter()
-    result = run_study(scen, scen.ga.params, scen.ga.seed, stop=scen.ga.stop)
+    r = suspga.optimize(scen)
     wall = time.perf_counter() - t0
-    r = result.result
-    best = ", ".join(f"{k} {v:.4g}" for k, v in result.design.items())
+    best = ", ".join(f"{k} {v:.4g}" for k, v in r.best.items())
     out.print(
         f"study ({scen.algorithm}, seed {scen.ga.seed}, defaults): {wall:.1f} s, "
         f"{r.simulations} simulations, stopped: {r.stop_reason}\n  best {best}; "
         f"objective {r.objective:.5g}; in the air "
-        + ", ".join(f"{k} {v:.4g} s" for k, v in result.metrics.items() if "airborne_time" in k)
+        + ", ".join(f"{k} {v:.4g} s" for k, v in r.metrics.items() if "airborne_time" in k)
     )
 
 
@@ -148,7 +147,7 @@ def main() -> None:
     parser.add_argument("--steps", type=float, nargs="+", default=[0.00025, 0.0005, 0.001, 0.002])
     parser.add_argument("--docs", action="store_true", help="also write docs/performance.md")
     args = parser.parse_args()
-    scen = config.load(args.scenario)
+    scen = suspga.load(args.scenario)
     out = Report(
         "nonlinear-" + scen.name, "python benchmarks/bench_nonlinear.py " + " ".join(sys.argv[1:])
     )

@@ -29,8 +29,8 @@ from suspga import config
 from suspga.optim.baselines import local_search, random_search
 from suspga.optim.driver import STOP_DEFAULTS, run_ga
 from suspga.optim.ga import params_for
-from suspga.optim.landscape import landscape
 from suspga.optim.problem import CachedObjective, DesignSpace
+from suspga.reference.landscape import landscape
 from suspga.sim.evaluation import Evaluator
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -19,8 +19,8 @@ import numpy as np
 
 from suspga import config
 from suspga.optim.driver import StopRules, run_ga
-from suspga.optim.landscape import landscape
 from suspga.optim.problem import CachedObjective, DesignSpace
+from suspga.reference.landscape import landscape
 from suspga.sim.evaluation import Evaluator
 
 ROOT = Path(__file__).resolve().parent.parent

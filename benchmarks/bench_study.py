@@ -22,9 +22,9 @@ import time
 import numpy as np
 from _timing import Report, add_timer  # benchmarks/ is the script folder, on sys.path
 
+import suspga
 from suspga import config
 from suspga.sim import evaluation, rollout
-from suspga.study import run_study
 
 SPENT = {"rollout": 0.0, "evaluate": 0.0}
 
@@ -42,18 +42,17 @@ def main() -> None:
     )
     args = parser.parse_args()
     out = Report("study", "python benchmarks/bench_study.py " + " ".join(sys.argv[1:]))
-    scen = config.load(args.scenario)
+    scen = suspga.load(args.scenario)
     rows = []
     for _ in range(args.rounds):
         SPENT.update(rollout=0.0, evaluate=0.0)
         t0 = time.perf_counter()
-        study = run_study(scen, scen.ga.params, scen.ga.seed, stop=scen.ga.stop)
+        study = suspga.optimize(scen)
         wall = time.perf_counter() - t0
         rows.append((wall, SPENT["rollout"], SPENT["evaluate"] - SPENT["rollout"], study))
     out.print(
-        f"{scen.name}: {study.result.simulations} simulations of {scen.nstep} steps, "
-        f"{study.result.evaluations} evaluations, {study.result.history[-1].generation} "
-        "generations\n"
+        f"{scen.name}: {study.simulations} simulations of {scen.nstep} steps, "
+        f"{study.evaluations} evaluations, {study.generations} generations\n"
     )
     out.print(f"{'round':<7}{'wall s':>8}{'rollouts':>10}{'metrics':>10}{'GA etc.':>10}")
     for i, (wall, roll, met, _) in enumerate(rows, 1):
@@ -61,13 +60,13 @@ def main() -> None:
         out.print(f"{i:<7}{wall:>8.2f}{roll / wall:>10.1%}{met / wall:>10.1%}{other / wall:>10.1%}")
     best = min(rows, key=lambda r: r[0])
     wall, roll, met, study = best
-    steps = study.result.simulations * scen.nstep
+    steps = study.simulations * scen.nstep
     out.print(
         f"\nbest round: {wall:.2f} s wall; rollouts {roll:.2f} s = "
         f"{roll / steps * 1e6 * 2:.2f} us per step per thread (2 threads); "
         f"GA bookkeeping and the rest {(wall - roll - met) / wall:.2%} of the wall time"
     )
-    params = [scen.parameters(study.design)]
+    params = [scen.parameters(study.best)]
     exact = scen.kind.ride_metrics(scen.kind.exact(params, scen.road_input), params)
     worst = max(
         (abs(study.metrics[k] / exact[k][0] - 1.0), k)

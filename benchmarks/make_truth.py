@@ -23,8 +23,9 @@ from scipy.stats import qmc
 
 from suspga import config
 from suspga.optim.baselines import local_search
-from suspga.optim.landscape import compass_search, landscape
+from suspga.optim.polish import compass_search
 from suspga.optim.problem import CachedObjective, DesignSpace
+from suspga.reference.landscape import landscape
 from suspga.ride.objectives import objective
 from suspga.sim.evaluation import Evaluator
 

@@ -19,9 +19,10 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.ticker import MaxNLocator
 
 from suspga.log.reader import RunRecord
-from suspga.optim.landscape import Landscape
+from suspga.reference.landscape import Landscape
 from suspga.roads import iso8608
 from suspga.roads.iri import IriResult
 from suspga.roads.profile import Profile
@@ -203,19 +204,36 @@ def population_figure(record: RunRecord, path: Path) -> None:
 
 
 def convergence_figure(record: RunRecord, path: Path) -> None:
-    """Figs. 6-7: standard deviation, best and mean objective per generation."""
+    """Figs. 6-7: per generation, the best objective on its own axis (what shows
+    progress), the population's mean (log scale: penalised designs dominate it) and its
+    standard deviation."""
     gens = record.generations
     g = [x["generation"] for x in gens]
-    fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 7), sharex=True, constrained_layout=True)
-    top.semilogy(g, [max(x["std"] or 0.0, 1e-12) for x in gens], marker=".", color="k")
-    top.set_ylabel("std of objective")
-    top.set_title(f"{record.scenario_name}: convergence")
-    bottom.plot(g, [x["best"] for x in gens], marker=".", label="best")
-    bottom.plot(g, [x["mean"] for x in gens], marker=".", label="mean")
-    bottom.set_xlabel("generation")
-    bottom.set_ylabel("objective")
-    bottom.legend()
+    fig, (best_ax, mean_ax, std_ax) = plt.subplots(
+        3, 1, figsize=(8, 8), sharex=True, constrained_layout=True
+    )
+    best_ax.plot(g, [_nan(x["best"]) for x in gens], marker=".", color="tab:red")
+    best_ax.set_ylabel("best objective")
+    best_ax.set_title(f"{record.scenario_name}: convergence")
+    polish = [x["generation"] for x in gens if x.get("polish")]
+    if polish:
+        for k, p in enumerate(polish):
+            best_ax.axvline(p, color="0.6", ls=":", label="polish" if k == 0 else None)
+        best_ax.legend(loc="upper right")
+    mean = np.array([_nan(x["mean"]) for x in gens])
+    mean_ax.plot(g, mean, marker=".", color="tab:blue")
+    if np.all(mean[np.isfinite(mean)] > 0):
+        mean_ax.set_yscale("log")
+    mean_ax.set_ylabel("mean objective")
+    std_ax.semilogy(g, [max(x["std"] or 0.0, 1e-12) for x in gens], marker=".", color="k")
+    std_ax.set_ylabel("std of objective")
+    std_ax.set_xlabel("generation")
+    std_ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     save_figure(fig, path)
+
+
+def _nan(value: float | None) -> float:
+    return float("nan") if value is None else float(value)
 
 
 def response_figure(record: RunRecord, plot: Plot, path: Path) -> None:
@@ -253,14 +271,19 @@ def response_figure(record: RunRecord, plot: Plot, path: Path) -> None:
                 lw=1.0,
                 label=f"{what}{name} ({genes})",
             )
+    first = kind.signal(plot.signals[0])
     if plot.x:
         x_signal = kind.signal(plot.x)
-        ax.set_xlabel(f"{x_signal.label} ({x_signal.unit})")
+        ax.set_xlabel(f"{x_signal.label} ({x_signal.unit}; + = extension)")
+        ax.axhline(0.0, color="0.8", lw=0.8)
+        ax.axvline(0.0, color="0.8", lw=0.8)
     else:
         ax.set_xlabel("time (s)")
-    ax.set_ylabel(plot.title)
-    ax.set_title(f"{record.scenario_name}: {plot.title}")
-    ax.legend(loc="upper right", fontsize=8)
+    ax.set_ylabel(f"{first.label} ({first.unit})" if len(plot.signals) == 1 else f"({first.unit})")
+    sign = " (+ = extension)" if plot.x else ""
+    ax.set_title(f"{record.scenario_name}: {plot.title}{sign}")
+    # beside the axes, never over a trace
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
     save_figure(fig, path)
 
 

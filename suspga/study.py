@@ -22,7 +22,8 @@ from suspga.log.writer import RunLog
 from suspga.optim.baselines import local_search
 from suspga.optim.driver import GAResult, StopRules, run_ga
 from suspga.optim.ga import GAParams, GAState, GeneticAlgorithm
-from suspga.optim.pareto import FrontStats, ParetoResult, ParetoSpec, Penalised, run_nsga2
+from suspga.optim.pareto import FrontStats, ParetoResult, Penalised, run_nsga2
+from suspga.optim.pareto_spec import ParetoSpec
 from suspga.optim.problem import CachedObjective, DesignSpace
 from suspga.optim.termination import GenerationStats, StopRule
 from suspga.sim.evaluation import Evaluator
@@ -154,40 +155,76 @@ def _restore(
     record: RunRecord, problem: CachedObjective, space: DesignSpace
 ) -> tuple[GAState, list[GenerationStats]]:
     """The GA state, history, cache and counters at a log's last completed generation."""
-    if not record.states:
+    last_completed(record)
+    last = record.states[-1]
+    history = _restore_cache(record, problem, space, last["generation"])
+    state = GAState(
+        generation=last["generation"],
+        population=np.array(last["population"], dtype=float),
+        objective=np.array([_number(v) for v in last["objective"]]),
+        rng_state=json.loads(last["rng_state"]),
+    )
+    return state, history
+
+
+def last_completed(record: RunRecord) -> int:
+    """A log's last completed generation, where a resume continues: the GA's last
+    logged state, NSGA-II's last generation with its front and statistics both in.
+
+    Raises:
+        InputError: the log holds no completed generation.
+    """
+    if record.fronts or "nsga2" in record.metadata.get("settings", ""):
+        fronts = {f["generation"] for f in record.fronts}
+        done = [g["generation"] for g in record.generations if g["generation"] in fronts]
+    else:
+        done = [s["generation"] for s in record.states]
+    if not done:
         raise InputError(
             "the log holds no completed generation to resume from", file=str(record.path)
         )
-    last = record.states[-1]
-    upto = last["generation"]
+    return max(done)
+
+
+def _number(v: float | None) -> float:
+    return float("inf") if v is None else float(v)
+
+
+def _restore_cache(
+    record: RunRecord, problem: CachedObjective, space: DesignSpace, upto: int
+) -> list[GenerationStats]:
+    """Loads a log's designs of generations 0..upto and its counters at ``upto`` into
+    the problem; returns the statistics of those generations."""
     generations = [g for g in record.generations if g["generation"] <= upto]
-    if len(generations) != upto + 1:
+    if [g["generation"] for g in generations] != list(range(upto + 1)):
         raise InputError("the log's generations are incomplete", file=str(record.path))
-
-    def number(v: float | None) -> float:
-        return float("inf") if v is None else float(v)
-
-    problem.preload(
-        [
+    try:
+        entries = [
             (
-                np.array([i["genes"][n] for n in space.names]),
-                number(i["objective"]),
+                np.array([i["genes"][n] for n in space.names], dtype=float),
+                _number(i["objective"]),
                 {k: (float("nan") if v is None else float(v)) for k, v in i["metrics"].items()},
                 i["failure"],
             )
             for i in record.individuals
             if i["generation"] <= upto
-        ],
+        ]
+    except (KeyError, TypeError, ValueError) as exc:
+        raise InputError(
+            f"the log's designs are unreadable ({exc})", file=str(record.path)
+        ) from None
+    problem.preload(
+        entries,
         evaluations=generations[-1]["evaluations"],
         simulations=generations[-1]["simulations"],
         rounds=int(generations[-1].get("rounds", 0)),
     )
-    history = [
+    return [
         GenerationStats(
             g["generation"],
-            number(g["best"]),
-            number(g["mean"]),
-            number(g["std"]),
+            _number(g["best"]),
+            _number(g["mean"]),
+            _number(g["std"]),
             g["evaluations"],
             g["simulations"],
             g["elapsed_s"],
@@ -196,13 +233,6 @@ def _restore(
         )
         for g in generations
     ]
-    state = GAState(
-        generation=upto,
-        population=np.array(last["population"], dtype=float),
-        objective=np.array([number(v) for v in last["objective"]]),
-        rng_state=json.loads(last["rng_state"]),
-    )
-    return state, history
 
 
 def _log_generation(log: RunLog, evaluator: Evaluator, space: DesignSpace):
@@ -269,12 +299,17 @@ class ParetoStudyResult:
             constraints, polished from the front's best point by the local optimiser:
             {"design", "objectives", "objective", "simulations"}; None if the study
             stopped early.
+        best: the study's one design: the weighted optimum, or (stopped before it)
+            the front point with the lowest single objective, or (an empty front: no
+            feasible design) the lowest objective of the run: {"design", "objective",
+            "metrics", "failure", "feasible"}.
         log_path: the MCAP log, if one was written.
     """
 
     result: ParetoResult
     front: list[dict]
     weighted: dict | None
+    best: dict
     log_path: Path | None
 
 
@@ -288,6 +323,7 @@ def run_pareto_study(
     on_generation: Sequence[Callable[[FrontStats], None]] = (),
     stop_requested: Callable[[], str | None] = lambda: None,
     executor: str = "local",
+    resume_from: RunRecord | None = None,
 ) -> ParetoStudyResult:
     """Runs NSGA-II on a scenario (``algorithm: nsga2``), logging to ``log_path`` if given.
 
@@ -295,12 +331,20 @@ def run_pareto_study(
     constraints, population, generations and seed. After the front, the scenario's
     single objective is minimised from the front's best point (L-BFGS-B, its
     simulations counted apart) so that the weighted-sum optimum can be set beside it.
+    ``resume_from``: a previous run's log, continued from its last completed
+    generation (replayed from the log's designs, then run on); the new log holds that
+    run's generations too.
     """
     settings = {"nsga2": spec, "threads": threads}
     with _session(
         scen, threads, executor, log_path, spec.seed, argv, lambda width: settings
     ) as session:
         evaluator, space, problem, log, _ = session
+        replay: list[GenerationStats] = []
+        if resume_from is not None:
+            replay = _restore_cache(resume_from, problem, space, last_completed(resume_from))
+            if log is not None:
+                log.carry_over(resume_from, replay[-1].generation)
         callbacks = list(on_generation)
         if log is not None:
             callbacks.insert(0, lambda entry: log.front(entry, spec.objectives))
@@ -310,6 +354,7 @@ def run_pareto_study(
             np.random.default_rng(spec.seed),
             on_generation=callbacks,
             stop_requested=stop_requested,
+            resume=replay,
         )
         front = [
             {
@@ -321,10 +366,11 @@ def run_pareto_study(
         weighted = None
         if result.stop_reason == "max_generations" and len(result.genes):
             weighted = _weighted_optimum(problem, space, result, spec)
+        best = _pareto_best(problem, space, result, weighted)
         if log is not None:
             log.final_front(result, spec.objectives, weighted)
             if len(result.genes):
-                best = weighted["design"] if weighted else space.design(result.genes[0])
+                best = best["design"]
                 responses = _responses_of(evaluator, best)
                 log.response(
                     "/suspga/response/best",
@@ -337,7 +383,30 @@ def run_pareto_study(
                 )
                 log.replay(responses, 0, evaluator.road, scen.parameters(best))
                 log.attach_best(best)
-    return ParetoStudyResult(result, front, weighted, log_path)
+    return ParetoStudyResult(
+        result, front, weighted, _pareto_best(problem, space, result, weighted), log_path
+    )
+
+
+def _pareto_best(
+    problem: CachedObjective, space: DesignSpace, result: ParetoResult, weighted: dict | None
+) -> dict:
+    """The NSGA-II study's one design (``ParetoStudyResult.best``)."""
+    if weighted is not None:
+        x, feasible = np.array([weighted["design"][n] for n in space.names]), True
+    elif len(result.genes):
+        scalar = [problem.lookup(g)[0] for g in result.genes]
+        x, feasible = result.genes[int(np.argmin(scalar))], True
+    else:
+        x, feasible = problem.best(), False
+    objective, metrics, failure = problem.lookup(x)
+    return {
+        "design": space.design(x),
+        "objective": objective,
+        "metrics": metrics,
+        "failure": failure,
+        "feasible": feasible,
+    }
 
 
 def _weighted_optimum(

@@ -223,9 +223,9 @@ def exact_metrics(scen: Scenario, designs: list[dict]) -> dict[str, np.ndarray]:
 def worst_against_reference(scen: Scenario, designs: list[dict]) -> dict[str, float]:
     """For a scenario with nonlinear components: per metric, the largest disagreement
     of MuJoCo with the scipy reference over ``designs`` and every speed, as a relative
-    error (``nonlinear_reference.agreement``'s score times its 0.5 % tolerance)."""
+    error (``reference.nonlinear.agreement``'s score times its 0.5 % tolerance)."""
+    from suspga.reference import nonlinear as nr
     from suspga.sim.evaluation import Evaluator
-    from suspga.vehicles import nonlinear_reference as nr
 
     worst: dict[str, float] = {}
     for speed in scen.speeds:

@@ -7,7 +7,6 @@ before anything is written.
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import json
 import os
 from pathlib import Path
@@ -15,7 +14,7 @@ from typing import IO
 
 import numpy as np
 
-from suspga import config, report
+from suspga import api, config, report
 from suspga.cli import output
 from suspga.cli.output import emit, gene_value
 from suspga.cli.signals import stop_status, supervised
@@ -24,27 +23,14 @@ from suspga.errors import InputError
 from suspga.log import layout as foxglove_layout
 from suspga.log import writer as runlog
 from suspga.log.reader import RunRecord, read_log
-from suspga.optim.driver import GAResult, StopRules
-from suspga.optim.ga import GAParams
-from suspga.optim.landscape import landscape
-from suspga.optim.pareto import ParetoResult
 from suspga.optim.problem import CachedObjective, DesignSpace
+from suspga.reference.landscape import landscape
 from suspga.roads import files as road_files
 from suspga.roads import iri
 from suspga.roads.profile import Profile, as_profile
 from suspga.roads.two_track import TRACKS, TwoTrackRoad, coherence
 from suspga.sim.evaluation import Evaluator
-from suspga.sim.model import check_model
-from suspga.study import run_pareto_study, run_study
 from suspga.vehicles import KINDS
-
-
-def _scenario(path: str | Path) -> Scenario:
-    """A scenario read and checked, its MJCF compiled by the simulator's builder: every
-    problem is reported before any simulation or output."""
-    scen = config.load(path)
-    check_model(scen)
-    return scen
 
 
 def _check_output(path: Path, flag: str) -> None:
@@ -179,21 +165,19 @@ def cmd_road(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
 
 
 def cmd_simulate(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
-    scen = _scenario(args.scenario)
+    scen = api.load(args.scenario)
     design = config.parse_design(scen, args.design)
-    with Evaluator(scen, threads=args.threads) as evaluator:
-        result = evaluator.evaluate([design])
-    metrics = result.row(0)
-    payload = {"design": design, "metrics": output.json_numbers(metrics)}
-    if result.failure[0]:
-        payload["failure"] = result.failure[0]
+    (result,) = api.simulate(scen, [design], threads=args.threads)
+    payload = {"design": result.design, "metrics": output.json_numbers(result.metrics)}
+    if result.failure:
+        payload["failure"] = result.failure
 
     def table(out: IO[str]) -> None:
         _scenario_header(out, scen)
-        output.design_table(out, design)
-        if result.failure[0]:
-            out.write(f"FAILED: {result.failure[0]}\n")
-        output.metrics_table(out, metrics)
+        output.design_table(out, result.design)
+        if result.failure:
+            out.write(f"FAILED: {result.failure}\n")
+        output.metrics_table(out, result.metrics)
 
     emit(out, payload, as_json=args.json, table=table)
     return 0
@@ -216,243 +200,207 @@ def _scenario_header(out: IO[str], scen: Scenario) -> None:
     )
 
 
-def _ga_settings(args: argparse.Namespace, scen: Scenario) -> tuple[GAParams, int]:
-    """The scenario's GA settings with the command-line overrides."""
-    spec = scen.ga
-    overrides = {
-        k: v
-        for k, v in (
-            ("population", args.population),
-            ("generations", args.generations),
-            ("batch", args.batch),
-        )
-        if v is not None
-    }
-    if "population" in overrides and spec.params.elite >= overrides["population"]:
-        raise InputError(f"must exceed ga.elite ({spec.params.elite})", file="--population")
-    config.free_genes(scen)
-    seed = spec.seed if args.seed is None else args.seed
-    return dataclasses.replace(spec.params, **overrides), seed
-
-
-def _resume_settings(
-    args: argparse.Namespace,
-) -> tuple[Scenario, GAParams, StopRules, int, RunRecord]:
-    """Scenario, GA settings and seed of the run a log records, for ``--resume``."""
-    source = str(args.resume)
-    if args.scenario or args.population or args.generations or args.batch or args.seed is not None:
-        raise InputError(
-            "takes no scenario, --seed, --population, --generations or --batch: the log holds them",
-            file="--resume",
-        )
-    record = read_log(args.resume)
-    try:
-        settings = json.loads(record.metadata["settings"])
-        if "nsga2" in settings:
-            raise InputError(
-                "only GA runs resume; an NSGA-II run is rerun (same seed, same front)",
-                file=source,
-            )
-        # a log written before the final polish (or wide batches) ran without it
-        params = GAParams(**{"polish": False, "batch": 1, **settings["ga"]})
-        stop = StopRules(**{"model_rtol": 0.0, **settings["stop"]})
-        seed = int(record.metadata["seed"])
-        scen_path = Path(record.metadata["scenario_file"])
-    except (KeyError, TypeError, ValueError) as exc:
-        raise InputError(f"the log's settings are unreadable ({exc})", file=source) from None
-    scen = _scenario(scen_path)
-    if scen.name != record.scenario_name:
-        raise InputError(f"{scen_path} is no longer the scenario the log ran", file=source)
-    return scen, params, stop, seed, record
-
-
 def cmd_optimize(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
-    record = None
+    if args.log is not None and args.no_log:
+        raise InputError("--log and --no-log contradict each other", file="--log")
     if args.resume is not None:
-        scen, params, stop, seed, record = _resume_settings(args)
+        if (
+            args.scenario
+            or args.population
+            or args.generations
+            or args.batch
+            or (args.seed is not None)
+        ):
+            raise InputError(
+                "takes no scenario, --seed, --population, --generations or --batch: "
+                "the log holds them",
+                file="--resume",
+            )
+        record = api.read_log(args.resume)
+        scen, total = None, _generations_of(record)
+        default = args.resume.with_name(args.resume.stem + "-resumed.mcap")
     else:
-        scen = _scenario(args.scenario or config.default_scenario_path())
-        if scen.algorithm == "nsga2":
-            return _optimize_pareto(args, scen, out, err)
-        params, seed = _ga_settings(args, scen)
-        stop = scen.ga.stop
-    log_path = _log_path(args, scen, seed)
-    progress = None if args.quiet else output.Progress(err, params.generations)
+        record, scen = None, api.load(args.scenario or config.default_scenario_path())
+        spec = scen.pareto if scen.algorithm == "nsga2" else scen.ga.params
+        total = args.generations or spec.generations
+        default = None
+    log_path = _log_path(args, default, scen)
+    progress = None if args.quiet else output.Progress(err, total)
+    common = {
+        "executor": args.executor,
+        "threads": args.threads,
+        "log": log_path,
+        "callback": progress,
+        "argv": ["suspga", *(args.argv or [])],
+    }
     with supervised(progress, log_path, err) as run:
-        study = run_study(
-            scen,
-            params,
-            seed,
-            stop=stop,
-            threads=args.threads,
-            log_path=log_path,
-            argv=["suspga", *(args.argv or [])],
-            on_generation=[progress] if progress else [],
-            extra_rules=[run.stop],
-            resume_from=record,
-            executor=args.executor,
-        )
+        if record is not None:
+            result = api.resume(args.resume, stop=run.stop, **common)
+        else:
+            result = api.optimize(scen, stop=run.stop, **_run_flags(args), **common)
     if run.interrupted:
         return 130
-    result = study.result
-    status = stop_status(result.stop_reason, result.history[-1].generation, log_path, err)
-    generations = result.history[-1].generation
+    scen = result.scenario
+    status = stop_status(result.stop_reason, result.generations, log_path, err)
+    if result.algorithm == "nsga2":
+        _print_pareto(args, scen, result, out)
+    else:
+        _print_ga(args, scen, result, out)
+    return status
+
+
+def _run_flags(args: argparse.Namespace) -> dict:
+    """The optimiser settings a command line overrides (None: the scenario's)."""
+    return {
+        "seed": args.seed,
+        "population": args.population,
+        "generations": args.generations,
+        "batch": args.batch,
+    }
+
+
+def _generations_of(record: RunRecord) -> int:
+    """The generation limit a log's run was made with (for the progress display)."""
+    try:
+        settings = json.loads(record.metadata.get("settings", "{}"))
+        return int((settings.get("ga") or settings.get("nsga2") or {})["generations"])
+    except (KeyError, TypeError, ValueError):
+        return 1
+
+
+def _print_ga(args: argparse.Namespace, scen: Scenario, result: api.Result, out: IO[str]) -> None:
+    raw = result.raw
     payload = {
-        "best": study.design,
+        "best": result.best,
         "objective": result.objective,
-        "metrics": output.json_numbers(study.metrics),
-        **_run_counts(result, generations, seed, log_path),
-        "mode": params.mode,
-        "batch": result.batch,
+        "metrics": output.json_numbers(result.metrics),
+        **_run_counts(result),
+        "mode": result.settings.mode,
+        "batch": raw.batch,
         "rounds": result.rounds,
     }
 
     def table(out: IO[str]) -> None:
         _scenario_header(out, scen)
         out.write(
-            f"GA        mode {params.mode}, population {params.population}, seed {seed}: "
-            f"stopped ({result.stop_reason}) after {generations} generations"
+            f"GA        mode {result.settings.mode}, population {result.settings.population}, "
+            f"seed {result.seed}: "
+            f"stopped ({result.stop_reason}) after {result.generations} generations"
             + (" (the last a polish)" if result.history[-1].polish else "")
             + f", {result.evaluations} evaluations, {result.simulations} simulations "
-            f"in {result.rounds} rounds (batch {result.batch}), "
+            f"in {result.rounds} rounds (batch {raw.batch}), "
             f"{result.wall_s:.1f} s\n"
         )
-        if log_path is not None:
-            out.write(f"log       {log_path}\n")
+        if result.log is not None:
+            out.write(f"log       {result.log}\n")
         out.write("\nbest design\n")
-        output.design_table(out, study.design)
-        if study.failure:
-            out.write(f"FAILED: {study.failure}\n")
-        output.metrics_table(out, study.metrics)
+        output.design_table(out, result.best)
+        if result.failure:
+            out.write(f"FAILED: {result.failure}\n")
+        output.metrics_table(out, result.metrics)
 
     emit(out, payload, as_json=args.json, table=table)
-    return status
 
 
-def _run_counts(
-    result: GAResult | ParetoResult, generations: int, seed: int, log_path: Path | None
-) -> dict:
+def _run_counts(result: api.Result) -> dict:
     """What an optimisation's JSON reports of any run (GA or NSGA-II)."""
     return {
-        "generations": generations,
+        "generations": result.generations,
         "evaluations": result.evaluations,
         "simulations": result.simulations,
         "wall_s": result.wall_s,
         "stop_reason": result.stop_reason,
-        "seed": seed,
-        "log": None if log_path is None else str(log_path),
+        "seed": result.seed,
+        "log": None if result.log is None else str(result.log),
     }
 
 
-def _log_path(args: argparse.Namespace, scen: Scenario, seed: int) -> Path | None:
-    """The log file this run writes (checked writable and new), or None for --no-log."""
+def _log_path(args: argparse.Namespace, default: Path | None, scen: Scenario | None) -> Path | None:
+    """The log file this run writes, or None for --no-log: --log, else ``default``, else
+    ``logs/<scenario>-<time>-seed<N>.mcap`` (the folder made if missing)."""
     if args.no_log:
         return None
-    default = (
-        args.resume.with_name(args.resume.stem + "-resumed.mcap")
-        if args.resume is not None
-        else runlog.default_log_path(scen, seed)
-    )
-    log_path = args.log or default
-    if args.log is None:
-        log_path.parent.mkdir(exist_ok=True)
-    if log_path.exists():
-        raise InputError(f"{log_path} exists; choose another --log", file="--log")
-    runlog.check_writable(log_path)
-    return log_path
+    if args.log is not None:
+        return args.log
+    if default is not None:
+        return default
+    seed = args.seed
+    if seed is None:
+        seed = scen.pareto.seed if scen.algorithm == "nsga2" else scen.ga.seed
+    path = runlog.default_log_path(scen, seed)
+    try:
+        path.parent.mkdir(exist_ok=True)
+    except OSError as exc:
+        raise InputError(
+            f"cannot make the log folder {path.parent} ({exc.strerror or exc})", file="--log"
+        ) from None
+    return path
 
 
-def _optimize_pareto(args: argparse.Namespace, scen: Scenario, out: IO[str], err: IO[str]) -> int:
+def _print_pareto(
+    args: argparse.Namespace, scen: Scenario, result: api.Result, out: IO[str]
+) -> None:
     """``suspga optimize`` of an ``algorithm: nsga2`` scenario: a Pareto front."""
-    config.free_genes(scen)
-    spec = dataclasses.replace(
-        scen.pareto,
-        **{
-            k: v
-            for k, v in (
-                ("population", args.population),
-                ("generations", args.generations),
-                ("seed", args.seed),
-            )
-            if v is not None
-        },
-    )
-    if spec.population < 4:
-        raise InputError("NSGA-II needs a population of at least 4", file="--population")
-    log_path = _log_path(args, scen, spec.seed)
-    progress = None if args.quiet else output.Progress(err, spec.generations)
-    with supervised(progress, log_path, err) as run:
-        study = run_pareto_study(
-            scen,
-            spec,
-            threads=args.threads,
-            log_path=log_path,
-            argv=["suspga", *(args.argv or [])],
-            on_generation=[lambda entry: progress(entry.stats)] if progress else [],
-            stop_requested=lambda: run.stop.reason,
-            executor=args.executor,
-        )
-    if run.interrupted:
-        return 130
-    result = study.result
-    status = stop_status(result.stop_reason, result.history[-1].stats.generation, log_path, err)
-    generations = result.history[-1].stats.generation
     payload = {
-        "front": study.front,
+        "front": result.front,
         "hypervolume": result.hypervolume,
-        "reference": [float(v) for v in result.reference],
-        **_run_counts(result, generations, spec.seed, log_path),
-        "weighted_optimum": study.weighted,
+        "reference": list(result.reference),
+        **_run_counts(result),
+        "rounds": result.rounds,
+        "weighted_optimum": result.weighted_optimum,
     }
 
     def table(out: IO[str]) -> None:
         _scenario_header(out, scen)
         out.write(
-            f"NSGA-II   population {spec.population}, seed {spec.seed}: stopped "
-            f"({result.stop_reason}) after {generations} generations, {result.evaluations} "
-            f"evaluations, {result.simulations} simulations, {result.wall_s:.1f} s\n"
-            f"front     {len(study.front)} designs, hypervolume {result.hypervolume:.6g} "
+            f"NSGA-II   population {result.settings.population}, seed {result.seed}: "
+            f"stopped ({result.stop_reason}) after {result.generations} generations, "
+            f"{result.evaluations} evaluations, {result.simulations} simulations, "
+            f"{result.wall_s:.1f} s\n"
+            f"front     {len(result.front)} designs, hypervolume {result.hypervolume:.6g} "
             f"(reference {', '.join(f'{v:.4g}' for v in result.reference)})\n"
         )
-        if log_path is not None:
-            out.write(f"log       {log_path}\n")
-        output.front_table(out, study.front, study.weighted)
+        if result.log is not None:
+            out.write(f"log       {result.log}\n")
+        output.front_table(out, result.front, result.weighted_optimum)
 
     emit(out, payload, as_json=args.json, table=table)
-    return status
 
 
 def cmd_landscape(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
     if args.plot is not None:
         _check_output(args.plot, "--plot")
-    scen = _scenario(args.scenario)
+    scen = api.load(args.scenario)
     if len(scen.genes) != 2:
         raise InputError(
             f"a landscape needs exactly two free genes, found {len(scen.genes)}",
             file=scen.source,
             key="design",
         )
-    params, seed = _ga_settings(args, scen)
+    if not args.no_ga and scen.algorithm != "ga":
+        raise InputError(
+            "the landscape's GA run needs algorithm: ga (or give --no-ga)",
+            file=scen.source,
+            key="algorithm",
+        )
     with Evaluator(scen, threads=args.threads) as evaluator:
         space = DesignSpace.from_genes(scen.genes)
         truth_problem = CachedObjective(evaluator.evaluate, space)
         land = landscape(truth_problem, grid=args.grid)
     ga = None
     if not args.no_ga:
-        progress = None if args.quiet else output.Progress(err, params.generations)
-        ga = run_study(
-            scen,
-            params,
-            seed,
-            stop=scen.ga.stop,
-            threads=args.threads,
-            on_generation=[progress] if progress else [],
-        ).result
+        limit = args.generations or scen.ga.params.generations
+        progress = None if args.quiet else output.Progress(err, limit)
+        ga = api.optimize(scen, threads=args.threads, callback=progress, **_run_flags(args))
         if progress:
             progress.close()
+        seed = ga.seed
     if args.plot is not None:
         report.landscape_figure(
-            land, f"{scen.name}: objective", args.plot, ga_point=None if ga is None else ga.best
+            land,
+            f"{scen.name}: objective",
+            args.plot,
+            ga_point=None if ga is None else np.array(list(ga.best.values())),
         )
     f_star = land.optimum_objective
     payload = {
@@ -468,7 +416,7 @@ def cmd_landscape(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
     }
     if ga is not None:
         payload["ga"] = {
-            "best": space.design(ga.best),
+            "best": ga.best,
             "objective": ga.objective,
             "gap": (ga.objective - f_star) / abs(f_star),
             "simulations": ga.simulations,
@@ -487,7 +435,7 @@ def cmd_landscape(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
             ("optimum", land.optimum, f_star),
         ]
         if ga is not None:
-            rows.append(("GA", ga.best, ga.objective))
+            rows.append(("GA", list(ga.best.values()), ga.objective))
         for label, x, f in rows:
             out.write(f"{label:<12}" + "".join(f"{gene_value(v):>14}" for v in x) + f"{f:>14.6g}\n")
         if ga is not None:
@@ -602,10 +550,20 @@ def cmd_inspect(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
         for topic, t in info["topics"].items():
             out.write(f"{topic:<32} {t['messages']:>9}  {t['schema']}\n")
         if info["best"]:
+            if not record.is_pareto:
+                what = "best"
+            elif info.get("weighted_optimum"):
+                what = "weighted-sum optimum under the constraints"
+            else:
+                what = "front point with the lowest single objective"
             out.write(
-                f"\nbest after {info['generations']} generations: "
+                f"\n{what} after {info['generations']} generations: "
                 + ", ".join(f"{k}={gene_value(v)}" for k, v in info["best"].items())
                 + f", objective {info['objective']:.6g}\n"
+            )
+        if "front" in info:
+            out.write(
+                f"front      {len(info['front'])} designs, hypervolume {info['hypervolume']:.6g}\n"
             )
 
     emit(out, info, as_json=args.json, table=table)

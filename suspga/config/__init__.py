@@ -7,6 +7,7 @@
 """
 
 from suspga.config.loader import (
+    check_design,
     default_scenario_path,
     free_genes,
     from_mapping,
@@ -20,6 +21,7 @@ __all__ = [
     "MAX_POPULATION",
     "Gene",
     "Scenario",
+    "check_design",
     "default_scenario_path",
     "free_genes",
     "from_mapping",

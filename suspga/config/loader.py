@@ -33,11 +33,11 @@ from suspga.config.scenario import (
     Scenario,
     SimulationSpec,
 )
-from suspga.config.yaml_reader import Reader, number, safe_load
+from suspga.config.yaml_reader import Reader, did_you_mean, number, safe_load
 from suspga.errors import InputError
 from suspga.optim.driver import STOP_DEFAULTS, StopRules
 from suspga.optim.ga import MODES, GAParams, default_population, params_for
-from suspga.optim.pareto import ParetoSpec
+from suspga.optim.pareto_spec import ParetoSpec
 from suspga.ride.objectives import (
     OBJECTIVES,
     PAPER_ALPHA,
@@ -151,9 +151,11 @@ def from_mapping(data: Any, *, file: str = "<memory>", base_dir: Path = Path()) 
     )
     scenario_name = top.string("name", Path(file).stem)
 
-    all_keys = {p.key for k in KINDS.values() for p in k.parameters.values()}
-    all_keys |= {key for k in KINDS.values() for key in section_keys(k.corners)}
-    veh = Reader(top.raw("vehicle", {}), file, "vehicle", {"model", *all_keys})
+    raw_vehicle = top.raw("vehicle", {})
+    # the kind comes from the MJCF: the model first, then the keys of that kind only
+    veh = Reader(
+        raw_vehicle, file, "vehicle", set(raw_vehicle) if isinstance(raw_vehicle, dict) else set()
+    )
     model_path = resolve_model_path(veh.string("model", DEFAULT_KIND), base_dir=base_dir)
     if not model_path.is_file():
         raise veh.error("model", f"no MJCF file at {model_path}")
@@ -245,6 +247,7 @@ def from_mapping(data: Any, *, file: str = "<memory>", base_dir: Path = Path()) 
         components=chosen,
         mjcf_xml=mjcf_xml,
         raw=data,
+        base_dir=base_dir,
     )
     _check_run(scenario, top, sim)
     return scenario
@@ -836,27 +839,55 @@ def parse_design(
 
     Args:
         scenario: the scenario (bounds).
-        assignments: e.g. ``["ks=71744", "cs=48774"]``.
+        assignments: e.g. ``["ks=71744", "cs=48774"]``; a gene at most once.
         source: name used in error messages.
 
     Returns:
         name -> value for the named genes; midpoints for the genes not named.
     """
-    by_name = {g.name: g for g in scenario.design}
-    values = {g.name: g.midpoint for g in scenario.design}
+    values: dict[str, object] = {}
     for item in assignments:
         key, sep, text = item.partition("=")
         key = key.strip()
         if not sep:
             raise InputError(f"expected name=value, got {item!r}", file=source)
-        if key not in by_name:
-            raise InputError(
-                f"not a design gene (genes: {', '.join(by_name)})", file=source, key=key
-            )
+        if key in values:
+            raise InputError("given twice", file=source, key=key)
         try:
-            value = float(text)
+            values[key] = float(text)
         except ValueError:
             raise InputError(f"not a number: {text!r}", file=source, key=key) from None
+    return check_design(scenario, values, source=source)
+
+
+def check_design(scenario: Scenario, design: Any, *, source: str = "design") -> dict[str, float]:
+    """A design checked against the scenario's genes.
+
+    Args:
+        scenario: the scenario (bounds).
+        design: gene name -> value (SI units).
+        source: name used in error messages.
+
+    Returns:
+        name -> value of every gene, in the scenario's order; the genes not given at
+        their midpoints.
+    """
+    if not isinstance(design, dict):
+        raise InputError(
+            f"a design must be a mapping gene -> value, got {type(design).__name__}", file=source
+        )
+    by_name = {g.name: g for g in scenario.design}
+    values = {g.name: g.midpoint for g in scenario.design}
+    for key, value in design.items():
+        if key not in by_name:
+            raise InputError(
+                f"not a design gene ({did_you_mean(str(key), by_name)}genes: {', '.join(by_name)})",
+                file=source,
+                key=str(key),
+            )
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise InputError(f"not a number: {value!r}", file=source, key=key)
+        value = float(value)
         gene = by_name[key]
         if not math.isfinite(value) or not gene.low <= value <= gene.high:
             raise InputError(

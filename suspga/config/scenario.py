@@ -14,7 +14,7 @@ from typing import Any
 
 from suspga.optim.driver import STOP_DEFAULTS, StopRules
 from suspga.optim.ga import GAParams
-from suspga.optim.pareto import ParetoSpec
+from suspga.optim.pareto_spec import ParetoSpec
 from suspga.ride.objectives import ObjectiveSpec
 from suspga.roads.profile import Road, RoadInput, road_input, samples_within, steps_for
 from suspga.roads.two_track import track_of
@@ -112,6 +112,7 @@ class Scenario:
         mjcf_xml: the MJCF's text, read once: a pickled scenario (a Dask worker's)
             needs no file.
         raw: the YAML mapping as read.
+        base_dir: the folder its relative paths were resolved against (the YAML's).
     """
 
     name: str
@@ -134,6 +135,7 @@ class Scenario:
     components: tuple[tuple[str, CornerSpec], ...] = ()
     mjcf_xml: str = field(default="", repr=False)
     raw: Mapping[str, Any] = field(default_factory=dict, repr=False, compare=False)
+    base_dir: Path = field(default=Path(), repr=False, compare=False)
 
     @property
     def kind(self) -> Kind:

@@ -6,7 +6,9 @@ key and what is wrong.
 
 from __future__ import annotations
 
+import difflib
 import math
+from collections.abc import Iterable
 from typing import Any
 
 import yaml
@@ -60,6 +62,12 @@ def safe_load(text: str) -> Any:
         loader.dispose()
 
 
+def did_you_mean(word: str, choices: Iterable[str]) -> str:
+    """``did you mean 'ks'? `` for a near miss among ``choices``, else ``""``."""
+    close = difflib.get_close_matches(word, list(choices), n=1, cutoff=0.75)
+    return f"did you mean {close[0]!r}? " if close else ""
+
+
 class Reader:
     """Typed access to one YAML mapping with file and dotted-key error messages."""
 
@@ -70,7 +78,8 @@ class Reader:
         for k in data:
             if not isinstance(k, str) or k not in allowed:
                 raise InputError(
-                    f"unknown key (allowed: {', '.join(sorted(allowed))})",
+                    f"unknown key ({did_you_mean(str(k), allowed)}"
+                    f"allowed: {', '.join(sorted(allowed))})",
                     file=file,
                     key=self.sub(str(k)),
                 )
@@ -129,6 +138,8 @@ class Reader:
         value = self.data[key]
         if not isinstance(value, str) or not value.strip():
             raise self.error(key, f"must be a non-empty string, got {describe(value)}")
+        if "\0" in value:
+            raise self.error(key, "contains a NUL byte")
         return value
 
 

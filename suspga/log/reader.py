@@ -66,9 +66,34 @@ class RunRecord:
 
     @property
     def best(self) -> dict | None:
-        """The best individual logged (lowest finite objective), or None."""
+        """The run's best design as an individual (genes, objective, metrics), or None.
+
+        A GA log: the lowest finite objective logged. An NSGA-II log: the weighted-sum
+        optimum under the front's constraints when the run finished, else the front
+        point (feasible) with the lowest single objective; an individual that breaks a
+        constraint is never the best of a multi-objective run.
+        """
         finite = [i for i in self.individuals if i["objective"] is not None]
-        return min(finite, key=lambda i: i["objective"]) if finite else None
+        if not self.is_pareto:
+            return min(finite, key=lambda i: i["objective"]) if finite else None
+        weighted = (self.final_front or {}).get("weighted_optimum")
+        if weighted:
+            wanted = [weighted["design"]]
+        elif self.fronts or self.final_front:
+            wanted = [p["genes"] for p in (self.final_front or self.fronts[-1])["points"]]
+        else:
+            wanted = []
+        on_front = [i for i in finite if i["genes"] in wanted]
+        return min(on_front, key=lambda i: i["objective"]) if on_front else None
+
+    @property
+    def is_pareto(self) -> bool:
+        """An NSGA-II run's log."""
+        return (
+            bool(self.fronts)
+            or self.final_front is not None
+            or ('"nsga2"' in self.metadata.get("settings", ""))
+        )
 
     @property
     def schema_version(self) -> int:

@@ -92,6 +92,17 @@ def check_writable(path: Path, flag: str = "--log") -> None:
         raise InputError(f"less than 16 MB free in {folder}", file=flag)
 
 
+def road_csv(scen: Scenario) -> bytes:
+    """The scenario's road profile as the log attaches it (``road.csv``): every float
+    written with ``repr``, so that it reads back to the bit."""
+    profile = as_profile(scen.road)
+    rows = "\n".join(
+        f"{float(d)!r},{float(z)!r}"
+        for d, z in zip(profile.distance_m, profile.elevation_m, strict=True)
+    )
+    return f"distance_m,elevation_m\n{rows}\n".encode()
+
+
 class RunLog:
     """Writes one run's MCAP log; use as a context manager.
 
@@ -175,6 +186,7 @@ class RunLog:
             "scenario": scen.name,
             "scenario_file": scen.source,
             "scenario_resolved": json.dumps(_jsonable(scen.raw)),
+            "scenario_dir": str(scen.base_dir),
             "genes": json.dumps({g.name: [g.low, g.high] for g in scen.design}),
             "parameters": json.dumps(scen.parameters()),
             "seed": str(seed),
@@ -194,12 +206,7 @@ class RunLog:
             attachments.append(
                 ("scenario.yaml", "application/yaml", Path(scen.source).read_bytes())
             )
-        profile = as_profile(scen.road)
-        rows = "\n".join(  # repr: every float read back to the bit
-            f"{float(d)!r},{float(z)!r}"
-            for d, z in zip(profile.distance_m, profile.elevation_m, strict=True)
-        )
-        attachments.append(("road.csv", "text/csv", f"distance_m,elevation_m\n{rows}\n".encode()))
+        attachments.append(("road.csv", "text/csv", road_csv(scen)))
         for name, media, data in attachments:
             self._attach(name, media, data, self.start_ns)
         self._writer.flush()
@@ -254,6 +261,7 @@ class RunLog:
                 [_present(i) for i in record.individuals if i["generation"] <= upto],
             ),
             ("/suspga/state", states),
+            ("/suspga/pareto/front", [f for f in record.fronts if f["generation"] <= upto]),
             ("/suspga/generation", [g for g in record.generations if g["generation"] <= upto]),
         ):
             for item in items:

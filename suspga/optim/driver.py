@@ -10,7 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from suspga.optim.ga import GAParams, GAState, GeneticAlgorithm, children, is_wide
-from suspga.optim.landscape import compass_certifies, compass_search
+from suspga.optim.polish import compass_certifies, compass_search
 from suspga.optim.problem import CachedObjective
 from suspga.optim.termination import (
     Converged,

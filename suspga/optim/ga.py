@@ -71,7 +71,7 @@ class GAParams:
             fitted to the population's best n_coefficients(d) + 2 distinct individuals
             (:mod:`suspga.optim.surrogate`; 8 for 2 genes, off when fewer exist).
         polish: after the stop, a bound-aware compass search from the best design
-            (``optim.landscape.compass_search``, steps from 2 % of each gene's range
+            (``optim.polish.compass_search``, steps from 2 % of each gene's range
             down to 0.1 %, each round's 2d trials one batch, and steps across each
             pair of genes before a halving), which walks along a bound and a
             constraint's edge and settles on a kink where the population's last

@@ -24,37 +24,13 @@ from pymoo.operators.mutation.pm import PM
 from pymoo.problems.static import StaticProblem
 from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
 
+from suspga.errors import InputError
+from suspga.optim.pareto_spec import ParetoSpec
 from suspga.optim.problem import CachedObjective
 from suspga.optim.termination import GenerationStats, population_stats
-from suspga.ride.objectives import Constraint, violations
+from suspga.ride.objectives import violations
 
 FAILED = 1e30  # a failed design's objectives and constraint violation: worse than any
-
-
-@dataclass(frozen=True)
-class ParetoSpec:
-    """The multi-objective study: what to minimise, under which constraints, how.
-
-    Attributes:
-        objectives: metric names, all minimised.
-        constraints: metric bounds.
-        population: NSGA-II population.
-        generations: generations (the initial population is generation 0).
-        seed: seed of the run's random stream.
-        eta_crossover: SBX distribution index.
-        eta_mutation: polynomial-mutation distribution index.
-        reference: hypervolume reference point, one value per objective (SI units);
-            None: 1.1 x the worst feasible value of each objective in generation 0.
-    """
-
-    objectives: tuple[str, ...]
-    constraints: tuple[Constraint, ...] = ()
-    population: int = 40
-    generations: int = 25
-    seed: int = 0
-    eta_crossover: float = 15.0
-    eta_mutation: float = 20.0
-    reference: tuple[float, ...] | None = None
 
 
 def objective_matrix(
@@ -128,6 +104,7 @@ class ParetoResult:
         reference: (k,) the hypervolume reference point.
         evaluations: requested, total.
         simulations: rollouts run, total.
+        rounds: evaluation rounds (calls that simulated anything), total.
         wall_s: wall time, s.
         stop_reason: ``max_generations``, or a stop request's reason.
     """
@@ -139,6 +116,7 @@ class ParetoResult:
     reference: np.ndarray
     evaluations: int
     simulations: int
+    rounds: int
     wall_s: float
     stop_reason: str
 
@@ -150,6 +128,7 @@ def run_nsga2(
     *,
     on_generation: Sequence[Callable[[FrontStats], None]] = (),
     stop_requested: Callable[[], str | None] = lambda: None,
+    resume: Sequence[GenerationStats] = (),
 ) -> ParetoResult:
     """Runs NSGA-II to its generation limit (or a stop request between generations).
 
@@ -159,6 +138,12 @@ def run_nsga2(
         rng: the run's random stream; pymoo's operators draw from it.
         on_generation: called after each generation with its front.
         stop_requested: polled after each generation; a reason stops the run.
+        resume: to continue a run, its statistics for generations 0..k as logged; the
+            problem's cache and counters must hold that run's evaluations up to k
+            (``CachedObjective.preload``). Those generations are replayed from the
+            cache: the same stream gives the same offspring, so the algorithm, its
+            random state and the archive are rebuilt exactly, with no simulation, no
+            listener and no callback; the run then goes on from generation k + 1.
 
     Returns:
         The final front and the per-generation history.
@@ -182,11 +167,15 @@ def run_nsga2(
     reference = None if spec.reference is None else np.asarray(spec.reference, dtype=float)
     reason = "max_generations"
     archive: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []  # (x, f, g) per generation
+    replayed = len(resume)
+    if replayed:
+        start -= resume[-1].elapsed_s
     for generation in range(spec.generations + 1):
         offspring = algorithm.ask()
         x = space.denormalise(np.clip(offspring.get("X"), 0.0, 1.0))
-        problem(x)  # simulates the new designs, logs every individual
-        rows = [problem.lookup(row)[1] for row in x]
+        if generation >= replayed:
+            problem(x)  # simulates the new designs, logs every individual
+        rows = [_cached(problem, row, generation) for row in x]
         f, g = objective_matrix(rows, spec)
         archive.append((x, f, g))
         Evaluator().eval(
@@ -203,11 +192,22 @@ def run_nsga2(
         elapsed = time.perf_counter() - start
         best, mean, std = population_stats(np.array([problem.lookup(row)[0] for row in pop_x]))
         stats = GenerationStats(
-            generation, best, mean, std, problem.evaluations, problem.simulations, elapsed
+            generation,
+            best,
+            mean,
+            std,
+            problem.evaluations,
+            problem.simulations,
+            elapsed,
+            rounds=problem.rounds,
         )
         order = front[np.argsort(pop_f[front, 0], kind="stable")]
+        if generation < replayed:
+            stats = resume[generation]
         entry = FrontStats(stats, pop_x[order], pop_f[order], hypervolume(pop_f[order], reference))
         history.append(entry)
+        if generation < replayed:
+            continue
         for callback in on_generation:
             callback(entry)
         requested = stop_requested()
@@ -227,9 +227,21 @@ def run_nsga2(
         reference=reference,
         evaluations=problem.evaluations,
         simulations=problem.simulations,
+        rounds=problem.rounds,
         wall_s=time.perf_counter() - start,
         stop_reason=reason,
     )
+
+
+def _cached(problem: CachedObjective, x: np.ndarray, generation: int) -> dict[str, float]:
+    """A design's metrics from the cache (a replayed generation must find them all)."""
+    found = problem.lookup(x)
+    if found is None:
+        raise InputError(
+            f"the log does not hold every design of generation {generation}: "
+            "not the run these settings make"
+        )
+    return found[1]
 
 
 def _default_reference(f: np.ndarray, g: np.ndarray) -> np.ndarray:

@@ -148,6 +148,13 @@ class CachedObjective:
         self.simulations = simulations
         self.rounds = rounds
 
+    def best(self) -> np.ndarray | None:
+        """(d,) genes of the lowest objective evaluated so far (None before any)."""
+        if not self._cache:
+            return None
+        key = min(self._cache, key=lambda k: self._cache[k][0])
+        return np.frombuffer(key, dtype=float).copy()
+
     def lookup(self, x: np.ndarray) -> tuple[float, dict[str, float], str | None] | None:
         """The cached (objective, metrics, failure) of one design, if evaluated."""
         return self._cache.get(np.asarray(x, dtype=float).tobytes())

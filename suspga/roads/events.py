@@ -4,7 +4,7 @@ synthesised road (pure numpy).
 Each event is analytic in the distance s from its start, so the road has an exact
 elevation and slope everywhere and the kinks of its slope are known (where an
 event's edges meet the road): the nonlinear reference integrates up to each of them
-(``vehicles.nonlinear_reference``). Shapes (all lengths and heights in m):
+(``reference.nonlinear``). Shapes (all lengths and heights in m):
 
 - ``cosine_dip``: -depth (1 - cos(2 pi s / L)) / 2, a pothole with smooth edges;
 - ``half_sine``: height sin(pi s / L), a bump;

@@ -26,7 +26,7 @@ import numpy as np
 UNITS_TO_M = {"m": 1.0, "mm": 1e-3, "ft": 0.3048, "in": 0.0254}
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Profile:
     """A sampled longitudinal road profile.
 
@@ -37,6 +37,17 @@ class Profile:
 
     distance_m: np.ndarray
     elevation_m: np.ndarray
+
+    def __eq__(self, other: object) -> bool:
+        """Equal samples, bit for bit (arrays compared whole)."""
+        if not isinstance(other, Profile):
+            return NotImplemented
+        return np.array_equal(self.distance_m, other.distance_m) and np.array_equal(
+            self.elevation_m, other.elevation_m
+        )
+
+    def __hash__(self) -> int:
+        return hash((self.distance_m.tobytes(), self.elevation_m.tobytes()))
 
     @property
     def length_m(self) -> float:

@@ -4,8 +4,10 @@ rebound stops and a tyre that cannot pull, built natively in MuJoCo (no callback
 A *corner* is one suspension (a joint whose coordinate is the suspension extension,
 positive when the body rises from the wheel) over one tyre actuator. Its components
 are chosen in the scenario; each linear setting adds nothing to the MJCF, so a
-scenario without components compiles exactly today's model. How each part is made
-(REFERENCE.md, "Nonlinear components in MuJoCo"):
+scenario without components compiles exactly the linear model. How each part is made
+(MuJoCo's XML reference for ``general`` actuators, ``forcerange`` and a tendon's
+two-value ``springlength``; the clamp after gain and bias is ``mj_fwdActuation`` in
+MuJoCo's ``engine_forward.c``, the damping-ratio rewrite ``engine_setconst.c``):
 
 - **damper curve** (bilinear with a knee, or a force-velocity table): the joint's
   linear damping is replaced by a sum of affine ``general`` actuators on the joint,
@@ -45,7 +47,7 @@ DAMPER_KINDS = ("linear", "bilinear", "table")
 SPRING_KINDS = ("linear", "progressive", "table")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class DamperCurve:
     """A damper's force against its velocity, piecewise linear, extended linearly
     beyond its end points.
@@ -58,6 +60,17 @@ class DamperCurve:
 
     velocity_mps: np.ndarray
     force_n: np.ndarray
+
+    def __eq__(self, other: object) -> bool:
+        """Equal samples, bit for bit (arrays compared whole)."""
+        if not isinstance(other, DamperCurve):
+            return NotImplemented
+        return np.array_equal(self.velocity_mps, other.velocity_mps) and np.array_equal(
+            self.force_n, other.force_n
+        )
+
+    def __hash__(self) -> int:
+        return hash((self.velocity_mps.tobytes(), self.force_n.tobytes()))
 
     def force(self, v: np.ndarray) -> np.ndarray:
         """Force (N) at velocities ``v`` (m/s, any shape)."""

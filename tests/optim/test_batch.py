@@ -18,7 +18,7 @@ from suspga.cli import main
 from suspga.log.reader import read_log
 from suspga.optim.driver import STOP_DEFAULTS, StopRules, run_ga
 from suspga.optim.ga import GeneticAlgorithm, children, params_for
-from suspga.optim.landscape import compass_certifies, compass_search
+from suspga.optim.polish import compass_certifies, compass_search
 from suspga.optim.problem import CachedObjective, DesignSpace
 from suspga.optim.termination import Stalled
 from suspga.sim.rollout import default_threads

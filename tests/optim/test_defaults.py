@@ -13,8 +13,8 @@ import pytest
 
 from suspga import config
 from suspga.optim.driver import STOP_DEFAULTS, run_ga
-from suspga.optim.landscape import landscape
 from suspga.optim.problem import CachedObjective, DesignSpace
+from suspga.reference.landscape import landscape
 from suspga.ride.objectives import objective
 from tests.conftest import sine_mapping
 

@@ -16,7 +16,6 @@ from suspga.cli import main
 from suspga.log.reader import read_log
 from suspga.optim.driver import STOP_DEFAULTS, StopRules, run_ga
 from suspga.optim.ga import GeneticAlgorithm, _survivors, default_population, params_for
-from suspga.optim.landscape import landscape
 from suspga.optim.problem import CachedObjective, DesignSpace
 from suspga.optim.surrogate import quadratic_minimum
 from suspga.optim.termination import (
@@ -26,6 +25,7 @@ from suspga.optim.termination import (
     Stalled,
     first_reason,
 )
+from suspga.reference.landscape import landscape
 from suspga.sim.evaluation import Evaluator
 from tests.conftest import DATA, sine_mapping
 

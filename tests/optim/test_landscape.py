@@ -8,8 +8,9 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from suspga.optim.landscape import compass_search, landscape, profile_search
+from suspga.optim.polish import compass_search
 from suspga.optim.problem import CachedObjective, DesignSpace
+from suspga.reference.landscape import landscape, profile_search
 
 SPACE = DesignSpace(("ks", "cs"), np.array([40000.0, 10000.0]), np.array([170000.0, 140000.0]))
 

@@ -20,7 +20,6 @@ from suspga.errors import InputError
 from suspga.log.reader import read_log
 from suspga.optim.pareto import (
     FAILED,
-    Constraint,
     ParetoSpec,
     hypervolume,
     non_dominated,
@@ -28,6 +27,7 @@ from suspga.optim.pareto import (
     run_nsga2,
 )
 from suspga.optim.problem import CachedObjective, DesignSpace
+from suspga.ride.objectives import Constraint
 from suspga.sim.evaluation import Evaluator
 from suspga.vehicles import KINDS
 from tests.conftest import (
@@ -221,11 +221,17 @@ def test_foxglove_layout_for_an_nsga2_log(study, tmp_path):
     assert "Plot!hypervolume" in layout["configById"]
 
 
-def test_resume_of_an_nsga2_log_is_a_clear_error(study):
-    _, log, _ = study
-    status, out, err = run_cli(["optimize", "--resume", str(log)])
-    assert status == 2 and out == ""
-    assert "only GA runs resume" in err and "Traceback" not in err
+def test_resume_of_a_finished_nsga2_log_gives_its_front_again(study, tmp_path):
+    _, log, payload = study
+    again = tmp_path / "again.mcap"
+    status, out, err = run_cli(["optimize", "--resume", str(log), "--log", str(again), "--json"])
+    assert status == 0, err
+    got = json.loads(out)
+    for key in ("front", "hypervolume", "weighted_optimum", "evaluations", "simulations"):
+        assert got[key] == payload[key], key
+    assert [f["hypervolume"] for f in read_log(again).fronts] == [
+        f["hypervolume"] for f in read_log(log).fronts
+    ]
 
 
 def test_same_seed_same_front_whatever_the_threads():

@@ -1,6 +1,6 @@
 """Nonlinear suspension components: the force laws against their definitions, the
 MuJoCo build against the force laws, and MuJoCo rollouts against the independent
-scipy reference (``vehicles.nonlinear_reference``)."""
+scipy reference (``reference.nonlinear``)."""
 
 from __future__ import annotations
 
@@ -14,11 +14,13 @@ import pytest
 from suspga import config
 from suspga.config.components import read_damper_table
 from suspga.errors import InputError
+from suspga.reference import nonlinear as nonlinear_reference
+from suspga.reference.nonlinear import TOLERANCE
 from suspga.sim.equilibrium import static_equilibrium
 from suspga.sim.evaluation import Evaluator
 from suspga.sim.model import build_model, model_xml
 from suspga.sim.rollout import BatchSimulator
-from suspga.vehicles import KINDS, nonlinear_reference
+from suspga.vehicles import KINDS
 from suspga.vehicles.components import (
     CornerSpec,
     DamperCurve,
@@ -27,7 +29,6 @@ from suspga.vehicles.components import (
     compose,
     corner_values,
 )
-from suspga.vehicles.nonlinear_reference import TOLERANCE
 from tests.conftest import (
     DATA,
     HALF_POTHOLE,
@@ -202,7 +203,7 @@ def reference_responses(scen, design):
 
 def assert_matches_reference(scen, designs):
     """Every metric within its tolerance of the reference
-    (``nonlinear_reference.agreement``: 0.5 %, times within samples)."""
+    (``reference.nonlinear.agreement``: 0.5 %, times within samples)."""
     worst = worst_against_reference(scen, designs)
     failing = {k: round(v / TOLERANCE, 3) for k, v in worst.items() if v > TOLERANCE}
     assert not failing, failing

@@ -329,7 +329,7 @@ def test_nonlinear_corners_match_the_scipy_reference():
 
 
 def test_the_nonlinear_reference_with_linear_parts_is_the_exact_solution():
-    from suspga.vehicles import nonlinear_reference as nr
+    from suspga.reference import nonlinear as nr
 
     scen = config.from_mapping(full_mapping(road=ONE_BUMP, speed=10.0))
     design = FULL_SPREAD[4]

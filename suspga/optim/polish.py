@@ -1,0 +1,124 @@
+"""The GA's polish: a bound-aware compass (pattern) search from the best design, as
+wide as the executor's batch (``optim.driver`` runs it after the stop, and in a wide run
+to check a stall; the landscape's ground truth refines its L-BFGS-B results with it)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from suspga.optim.problem import CachedObjective
+
+
+def compass_search(
+    problem: CachedObjective,
+    start: np.ndarray,
+    f_start: float,
+    *,
+    step: float,
+    min_step: float = 1e-9,
+    width: int = 1,
+    diagonals: bool = False,
+    rounds: int | None = None,
+) -> tuple[np.ndarray, float]:
+    """A bound-aware compass (pattern) search in normalised coordinates: from the
+    point, try each gene up and down by ``step`` of its range (clipped onto the
+    bounds), move to the best improvement, else halve the step; stop below
+    ``min_step``. It needs no gradient, so it walks along a bound and settles on a
+    kink.
+
+    A batch of ``width`` designs (an executor's width) holds m = width // 2d step
+    lengths at once, up and down each gene: the step, half of it, a quarter ...,
+    and from m = 4 also twice and four times the step (capped at half the range), so
+    that a long walk to a bound takes a few rounds; when m >= 4 lengths cannot hold
+    every halving left down to ``min_step``, they spread evenly (in log) from the
+    longest to the last halving, so that a round that improves nothing ends the search
+    (a converged wide polish costs one round, not two). The search moves to the best
+    improvement and goes on from the step that made it, or from the shortest step
+    halved when none did. m = 1 is the plain search, one round per halving; each round
+    is one call of ``problem``.
+
+    With ``diagonals``, a round in which no gene's step improves is followed by one
+    that moves two genes at once (each pair up/down, up/up ...) by the same steps
+    before the step is halved; a diagonal success doubles the step (up to ``step``),
+    so that the search follows a ridge across the axes, such as a constraint's edge
+    that lowering one gene alone crosses. A batch with room for every direction at two
+    lengths or more tries the pairs in every round instead.
+
+    ``rounds``: stop after this many rounds (None: when the step falls below
+    ``min_step``); a width for which :func:`compass_certifies` holds needs one round
+    to show that nothing near the point is better.
+
+    Returns:
+        (the best genes, their objective): the very array evaluated, or a copy of
+        ``start`` when nothing improved (so that the problem's cache holds it, bit for
+        bit; a round trip through the normalised coordinates may move it by an ulp).
+    """
+    space = problem.space
+    x, f = np.array(start, dtype=float), float(f_start)
+    u = space.normalise(x)
+    axes, across, lengths = _pattern(space.dim, width, diagonals)
+    longer = min(2, lengths // 4)  # steps longer than h in a wide batch
+    h, directions = step, axes
+    left = np.inf if rounds is None else rounds
+    while h >= min_step and left > 0:
+        left -= 1
+        scales = _lengths(h, longer, lengths, min_step)
+        trial = np.clip(u + (scales[:, None, None] * directions).reshape(-1, space.dim), 0.0, 1.0)
+        scale_of = np.repeat(scales, len(directions))
+        moved = np.any(trial != u, axis=1)
+        trial, scale_of = trial[moved], scale_of[moved]
+        designs = space.denormalise(trial)
+        values = problem(designs) if len(trial) else np.empty(0)
+        k = int(np.argmin(values)) if len(values) else -1
+        if k >= 0 and values[k] < f:
+            x, u, f, h = designs[k], trial[k], float(values[k]), float(scale_of[k])
+            if directions is across:
+                h = min(2.0 * h, step)
+            directions = axes
+        elif across is not None and directions is axes:
+            directions = across  # the same steps across two genes, then halve
+        else:
+            h, directions = float(scales[-1]) / 2.0, axes
+    return x, f
+
+
+def compass_certifies(dim: int, width: int, diagonals: bool) -> bool:
+    """Whether a :func:`compass_search` of this batch ``width`` over ``dim`` genes ends
+    after one round that improves nothing: every direction (and pair, with
+    ``diagonals``) at four step lengths or more in one batch, its lengths reaching the
+    last halving (:func:`_lengths`). Such a round is a certificate: nothing within the
+    polish's steps of the point is better (two genes with diagonals: width 32 or more)."""
+    _, across, lengths = _pattern(dim, width, diagonals)
+    return across is None and lengths >= 4
+
+
+def _pattern(dim: int, width: int, diagonals: bool) -> tuple[np.ndarray, np.ndarray | None, int]:
+    """A compass search's directions in normalised coordinates: (the directions a round
+    tries, (2d, d) or with every pair at once (2d^2, d); the pairs' (2d(d-1), d)
+    directions for a round of their own, or None; step lengths per round), for a batch
+    of ``width`` designs (:func:`compass_search`)."""
+    eye = np.eye(dim)
+    axes = np.vstack([eye, -eye])
+    lengths = max(1, width // (2 * dim))
+    pairs = [eye[i] * a + eye[j] * b
+             for i in range(dim) for j in range(i + 1, dim)
+             for a in (1, -1) for b in (1, -1)]  # fmt: skip
+    across = np.array(pairs) if diagonals and pairs else None
+    if across is not None and width // (len(axes) + len(across)) >= 2:
+        # a batch wide enough for every direction at two lengths or more: all at once
+        axes, across = np.vstack([axes, across]), None
+        lengths = width // len(axes)
+    return axes, across, lengths
+
+
+def _lengths(h: float, longer: int, m: int, min_step: float) -> np.ndarray:
+    """A round's m step lengths from h (normalised): h x 2^longer, ..., halving, none
+    below ``min_step`` nor above half the range (bar h itself). When the halvings left
+    down to ``min_step`` outnumber m >= 4, the m lengths spread evenly (in log) from the
+    longest to the last halving instead, so that a round that improves nothing ends
+    the search rather than leaving a round of finer steps."""
+    halvings = h * 2.0 ** np.arange(longer, longer - 64, -1)
+    halvings = halvings[(halvings >= min_step) & ((halvings <= 0.5) | (halvings == h))]
+    if m >= 4 and len(halvings) > m:
+        return np.geomspace(halvings[0], halvings[-1], m)
+    return halvings[:m]
