@@ -37,7 +37,6 @@ from suspga.optim.ga import GAParams
 from suspga.optim.pareto import ParetoResult
 from suspga.optim.pareto_spec import ParetoSpec
 from suspga.optim.termination import GenerationStats, StopRequest
-from suspga.roads.profile import as_profile
 from suspga.sim.evaluation import Evaluator
 from suspga.sim.executors import parse_executor
 from suspga.sim.model import check_model, model_xml
@@ -444,6 +443,7 @@ def _ga(
         extra_rules=[request],
         resume_from=record,
         executor=executor,
+        stop_request=request,
     )
     res = study.result
     return Result(
@@ -489,6 +489,7 @@ def _pareto(
         stop_requested=lambda: request.reason,
         executor=executor,
         resume_from=record,
+        stop_request=request,
     )
     res = study.result
     return Result(
@@ -558,19 +559,22 @@ def _scenario_of(record: RunRecord) -> Scenario:
 
 
 def _same_road(attached: bytes, scen: Scenario, *, exact: bool) -> bool:
-    """The log's ``road.csv`` is the scenario's road: to the bit (the current log
-    writes every float in full), or within the 1e-6 m an older log printed."""
+    """The log's ``road.csv`` is the road the scenario drives: to the bit (the current
+    log writes every float in full), or, for an older log (the whole road, printed to
+    1e-6 m), over the stretch the run drives."""
     from suspga.log.writer import road_csv
 
+    now = road_csv(scen)
     if exact:
-        return attached == road_csv(scen)
+        return attached == now
     try:
         rows = np.loadtxt(io.BytesIO(attached), delimiter=",", skiprows=1, ndmin=2)
+        driven = np.loadtxt(io.BytesIO(now), delimiter=",", skiprows=1, ndmin=2)
     except ValueError:
         return False
-    profile = as_profile(scen.road)
-    now = np.column_stack([profile.distance_m, profile.elevation_m])
-    return rows.shape == now.shape and bool(np.allclose(rows, now, rtol=0.0, atol=1e-6))
+    return len(rows) >= len(driven) and bool(
+        np.allclose(rows[: len(driven)], driven, rtol=0.0, atol=1e-6)
+    )
 
 
 def _pareto_spec_of(scen: Scenario, saved: Mapping[str, Any]) -> ParetoSpec:

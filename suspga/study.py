@@ -25,7 +25,7 @@ from suspga.optim.ga import GAParams, GAState, GeneticAlgorithm
 from suspga.optim.pareto import FrontStats, ParetoResult, Penalised, run_nsga2
 from suspga.optim.pareto_spec import ParetoSpec
 from suspga.optim.problem import CachedObjective, DesignSpace
-from suspga.optim.termination import GenerationStats, StopRule
+from suspga.optim.termination import GenerationStats, StopRequest, StopRule
 from suspga.sim.evaluation import Evaluator
 from suspga.sim.executors import make_executor
 from suspga.vehicles.base import Responses
@@ -63,6 +63,7 @@ def run_study(
     extra_rules: Sequence[StopRule] = (),
     resume_from: RunRecord | None = None,
     executor: str = "local",
+    stop_request: StopRequest | None = None,
 ) -> StudyResult:
     """Runs the GA on a scenario, logging to ``log_path`` if given.
 
@@ -80,6 +81,8 @@ def run_study(
             the new log then holds that run's generations too.
         executor: where populations are evaluated (``local``, ``dask-local:N``,
             ``dask://HOST:PORT``); responses for the log are always simulated locally.
+        stop_request: the run's stop request, for a generation too long to finish
+            (the local evaluator raises ``RunStopped`` once it is overdue).
 
     Returns:
         The result. A KeyboardInterrupt propagates after the log is finished.
@@ -93,7 +96,7 @@ def run_study(
             "threads": threads,
         }
 
-    with _session(scen, threads, executor, log_path, seed, argv, settings) as session:
+    with _session(scen, threads, executor, log_path, seed, argv, settings, stop_request) as session:
         evaluator, space, problem, log, resolved = session
         resume = None
         if resume_from is not None:
@@ -128,12 +131,13 @@ def _session(
     seed: int,
     argv: Sequence[str],
     settings: Callable[[int], dict],
+    stop_request: StopRequest | None = None,
 ) -> Iterator[tuple[Evaluator, DesignSpace, CachedObjective, RunLog | None, dict]]:
     """An optimisation's evaluator, executor, cached problem, (optional) log and
     resolved settings, every individual going to the log; all are closed on the way
     out, whatever happens. ``settings(width)`` resolves the run's settings for the
     executor's width (designs it evaluates at once); the log's metadata records them."""
-    with Evaluator(scen, threads=threads) as evaluator:
+    with Evaluator(scen, threads=threads, stop=stop_request) as evaluator:
         pool = make_executor(executor, scen, evaluator)
         space = DesignSpace.from_genes(scen.genes)
         problem = CachedObjective(pool.evaluate, space)
@@ -324,6 +328,7 @@ def run_pareto_study(
     stop_requested: Callable[[], str | None] = lambda: None,
     executor: str = "local",
     resume_from: RunRecord | None = None,
+    stop_request: StopRequest | None = None,
 ) -> ParetoStudyResult:
     """Runs NSGA-II on a scenario (``algorithm: nsga2``), logging to ``log_path`` if given.
 
@@ -337,7 +342,7 @@ def run_pareto_study(
     """
     settings = {"nsga2": spec, "threads": threads}
     with _session(
-        scen, threads, executor, log_path, spec.seed, argv, lambda width: settings
+        scen, threads, executor, log_path, spec.seed, argv, lambda width: settings, stop_request
     ) as session:
         evaluator, space, problem, log, _ = session
         replay: list[GenerationStats] = []

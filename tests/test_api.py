@@ -37,9 +37,9 @@ def _absolute_paths(data: object, folder: Path) -> object:
 
 
 def _short(path: Path, tmp_path: Path) -> Path:
-    """A shipped scenario cut to 0.4 s of its road, one generation of a small population."""
+    """A shipped scenario cut to 0.25 s of its road, one generation of a small population."""
     data = _absolute_paths(yaml.safe_load(path.read_text()), path.parent)
-    data.setdefault("simulation", {})["duration"] = 0.4
+    data.setdefault("simulation", {})["duration"] = 0.25
     if data.get("algorithm") == "nsga2":
         data["nsga2"] = {**data.get("nsga2", {}), "population": 8, "generations": 1}
     else:
@@ -179,3 +179,20 @@ def test_the_example_runs(tmp_path, capsys, monkeypatch):
     result = example["main"](2, tmp_path)
     assert result.generations >= 1 and result.log.is_file()
     assert "objective" in capsys.readouterr().out
+
+
+def test_the_generation_limit_bounds_the_polish_too(tmp_path):
+    """A short run's polish takes at most what the limit allows the GA (a pothole study
+    once spent 6 simulations in the GA and 499 in the polish)."""
+    scen = suspga.load(sine_mapping(road__length=48.8))
+    short = suspga.optimize(scen, generations=2, population=4, seed=1)
+    budget = short.history[0].simulations + 2 * 2  # the initial sample and two children a gen
+    polish = short.history[-1].simulations - short.history[-2].simulations
+    assert short.history[-1].polish and 0 < polish <= budget, (polish, budget)
+    whole = suspga.optimize(scen, seed=1)  # a run that stalls within its limit polishes fully
+    assert whole.history[-1].polish and whole.stop_reason == "stalled"
+    status, out, err = run_cli(
+        ["optimize", str(write_scenario(tmp_path, sine_mapping(road__length=48.8))),
+         "--generations", "2", "--population", "4", "--seed", "1", "--no-log", "--quiet"]
+    )  # fmt: skip
+    assert status == 0 and "polish of" in out, err

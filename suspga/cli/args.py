@@ -36,7 +36,7 @@ def _add_ga_flags(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--generations",
-        type=_positive_int,
+        type=_count,
         default=None,
         help="generation limit (default: ga.generations)",
     )
@@ -45,7 +45,7 @@ def _add_ga_flags(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--batch",
-        type=_positive_int,
+        type=_count,
         default=None,
         metavar="W",
         help="designs the GA proposes per round (default: ga.batch, else the executor's "
@@ -269,8 +269,16 @@ def _natural(text: str) -> int:
         value = int(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"must be 0 or more, got {value}")
+    if not 0 <= value < 2**63:
+        raise argparse.ArgumentTypeError(f"must be in [0, 2^63), got {value}")
+    return value
+
+
+def _count(text: str) -> int:
+    """Generations or designs per round: the limits a scenario file has too."""
+    value = _positive_int(text)
+    if value > MAX_POPULATION:
+        raise argparse.ArgumentTypeError(f"must be at most {MAX_POPULATION}, got {value}")
     return value
 
 

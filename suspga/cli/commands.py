@@ -7,8 +7,10 @@ before anything is written.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
+import warnings
 from pathlib import Path
 from typing import IO
 
@@ -55,11 +57,29 @@ def _iri_payload(result: iri.IriResult) -> dict:
     }
 
 
+@contextlib.contextmanager
+def _profile_numbers(source: str):
+    """Numerical trouble with a profile (an overflow, a filter's bad coefficients, a
+    resampling that explodes) is the input's fault: one line naming it, no warnings."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        try:
+            yield
+        except (ValueError, FloatingPointError, ArithmeticError, Warning) as exc:
+            raise InputError(
+                f"the profile's numbers break down ({exc})"[:300], file=source
+            ) from None
+
+
 def _roughness(profile: Profile, source: str, segment_m: float) -> iri.IriResult:
-    try:
-        return iri.iri(iri.resample(profile), segment_m=segment_m)
-    except ValueError as exc:
-        raise InputError(str(exc), file=source) from None
+    with _profile_numbers(source):
+        result = iri.iri(iri.resample(profile), segment_m=segment_m)
+    values = [result.iri_m_per_km, *(s.iri_m_per_km for s in result.segments)]
+    if not np.all(np.isfinite(values)):
+        raise InputError(
+            "its IRI is not finite: resampling the irregular spacing explodes", file=source
+        )
+    return result
 
 
 def cmd_iri(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
@@ -95,18 +115,20 @@ def cmd_road(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
         else {"road": road}
     )
     spacing = road.sampling_m if len(paths) > 1 else None  # both paths on one grid
-    profiles = {
-        name: iri.resample(as_profile(r, spacing_m=spacing), spacing) for name, r in paths.items()
-    }
+    with _profile_numbers(scen.source):
+        profiles = {
+            name: iri.resample(as_profile(r, spacing_m=spacing), spacing)
+            for name, r in paths.items()
+        }
     results = {name: _roughness(p, scen.source, 100.0) for name, p in profiles.items()}
 
     def describe(profile: Profile, result: iri.IriResult) -> dict:
-        elevation = profile.elevation_m - np.mean(profile.elevation_m)
         return {
             "length_m": profile.length_m,
             "spacing_m": profile.spacing_m,
             "samples": len(profile.distance_m),
-            "rms_elevation_m": float(np.sqrt(np.mean(elevation**2))),
+            # about the mean; np.std squares one copy in place (a long profile's memory)
+            "rms_elevation_m": float(np.std(profile.elevation_m)),
             **_iri_payload(result),
         }
 
@@ -239,7 +261,7 @@ def cmd_optimize(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
         else:
             result = api.optimize(scen, stop=run.stop, **_run_flags(args), **common)
     if run.interrupted:
-        return 130
+        return run.status
     scen = result.scenario
     status = stop_status(result.stop_reason, result.generations, log_path, err)
     if result.algorithm == "nsga2":
@@ -270,6 +292,12 @@ def _generations_of(record: RunRecord) -> int:
 
 def _print_ga(args: argparse.Namespace, scen: Scenario, result: api.Result, out: IO[str]) -> None:
     raw = result.raw
+    history = result.history
+    polish = (
+        history[-1].simulations - history[-2].simulations
+        if len(history) > 1 and history[-1].polish
+        else 0
+    )
     payload = {
         "best": result.best,
         "objective": result.objective,
@@ -278,6 +306,7 @@ def _print_ga(args: argparse.Namespace, scen: Scenario, result: api.Result, out:
         "mode": result.settings.mode,
         "batch": raw.batch,
         "rounds": result.rounds,
+        "polish_simulations": polish,
     }
 
     def table(out: IO[str]) -> None:
@@ -286,7 +315,7 @@ def _print_ga(args: argparse.Namespace, scen: Scenario, result: api.Result, out:
             f"GA        mode {result.settings.mode}, population {result.settings.population}, "
             f"seed {result.seed}: "
             f"stopped ({result.stop_reason}) after {result.generations} generations"
-            + (" (the last a polish)" if result.history[-1].polish else "")
+            + (f" (the last a polish of {polish} simulations)" if history[-1].polish else "")
             + f", {result.evaluations} evaluations, {result.simulations} simulations "
             f"in {result.rounds} rounds (batch {raw.batch}), "
             f"{result.wall_s:.1f} s\n"
@@ -486,7 +515,16 @@ def cmd_report(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
     if not record.generations:
         raise InputError("the log holds no complete generation", file=str(args.log))
     folder = args.out or args.log.with_name(args.log.stem + "-report")
-    folder.mkdir(parents=True, exist_ok=True)
+    if folder.exists() and not folder.is_dir():
+        raise InputError(f"{folder} exists and is not a folder", file="--out")
+    if not folder.exists():
+        _check_output(folder, "--out")  # its parent: there and writable
+        try:
+            folder.mkdir()
+        except OSError as exc:
+            raise InputError(
+                f"cannot make {folder} ({exc.strerror or exc})", file="--out"
+            ) from None
     _check_output(folder / "x.png", "--out")
     written = []
     for name, draw in report.figures(record).items():

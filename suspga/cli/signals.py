@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import IO
 
 from suspga.cli.output import Progress
-from suspga.optim.termination import StopRequest
+from suspga.optim.termination import RunStopped, StopRequest
 
 
 @dataclasses.dataclass
@@ -21,6 +21,11 @@ class Run:
 
     stop: StopRequest = dataclasses.field(default_factory=StopRequest)
     interrupted: bool = False
+
+    @property
+    def status(self) -> int:
+        """The exit status of a run cut short: 143 for SIGTERM, else 130."""
+        return 143 if self.stop.reason == "terminated" else 130
 
 
 @contextlib.contextmanager
@@ -31,12 +36,17 @@ def supervised(progress: Progress | None, log_path: Path | None, err: IO[str]):
     try:
         with graceful_signals(run.stop):
             yield run
-    except KeyboardInterrupt:
+    except (KeyboardInterrupt, RunStopped) as exc:
         run.interrupted = True
         if progress:
             progress.close()
         where = f"; log finished: {log_path}" if log_path else ""
-        err.write(f"suspga: interrupted{where}\n")
+        what = (
+            f"{exc.reason} in the middle of a generation too long to wait for"
+            if isinstance(exc, RunStopped)
+            else "interrupted"
+        )
+        err.write(f"suspga: {what}{where}\n")
         return
     if progress:
         progress.close()

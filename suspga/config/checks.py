@@ -43,6 +43,8 @@ def _check_speed(scenario: Scenario, top: Reader, sim: Reader) -> None:
     if scenario.nstep > MAX_STEPS:
         raise sim.error("timestep", f"{scenario.nstep} steps per run exceed the limit {MAX_STEPS}")
     limit = max_stable_timestep(scenario)
+    if limit == 0.0:
+        raise top.error("vehicle", "a rate beyond any number: no timestep is stable")
     if dt >= limit:
         raise sim.error(
             "timestep",
@@ -73,12 +75,10 @@ def max_stable_timestep(scenario: Scenario) -> float:
             fitted = Fitted(chosen, corner_values(place, p))
             p[place.cs] = fitted.max_damping()
             p[place.ks] = p[place.ks] + fitted.stop_rate()
-        if scenario.simulation.integrator == "rk4":
-            a, _ = kind.matrices(p)
-            rate = float(np.max(np.abs(np.linalg.eigvals(a))))
-            limit = min(limit, 2.78 / rate)
-        else:
-            a, _ = kind.matrices({**p, **dict.fromkeys(dampers, 0.0)})
-            omega = float(np.max(np.abs(np.linalg.eigvals(a))))
-            limit = min(limit, 2.0 / omega)
+        explicit = scenario.simulation.integrator == "rk4"
+        a, _ = kind.matrices(p if explicit else {**p, **dict.fromkeys(dampers, 0.0)})
+        if not np.all(np.isfinite(a)):
+            return 0.0  # rates beyond any number: no timestep is stable
+        rate = float(np.max(np.abs(np.linalg.eigvals(a))))
+        limit = min(limit, (2.78 if explicit else 2.0) / rate)
     return limit

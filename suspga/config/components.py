@@ -16,10 +16,12 @@ from typing import Any
 
 import numpy as np
 
+from suspga.config.designs import PHYSICAL_LIMITS
 from suspga.config.yaml_reader import Reader
 from suspga.errors import InputError
 from suspga.vehicles.components import (
     BILINEAR,
+    COMPONENT_PARAMETERS,
     DAMPER_KINDS,
     SPRING_KINDS,
     CornerSpec,
@@ -39,6 +41,7 @@ SECTION_OF = {
     },
 }
 MAX_TABLE_BYTES = 1024 * 1024
+FORCE = ("force (N)", PHYSICAL_LIMITS["N"])
 MAX_TABLE_POINTS = 10_000
 
 
@@ -56,6 +59,14 @@ def read_corners(
     values: dict[str, float] = {}
     for corner in corners:
         spec, corner_values = _corner(veh, corner.prefix, base_dir)
+        for name, value in corner_values.items():
+            unit = COMPONENT_PARAMETERS[name][0]
+            if abs(value) > PHYSICAL_LIMITS[unit]:
+                section, field = SECTION_OF[name]
+                raise veh.error(
+                    f"{corner.prefix}{section}.{field}",
+                    f"{value:g} {unit} is beyond any vehicle (at most {PHYSICAL_LIMITS[unit]:g})",
+                )
         if spec.nonlinear:
             chosen.append((corner.prefix, spec))
         values.update({corner.prefix + k: v for k, v in corner_values.items()})
@@ -82,7 +93,7 @@ def _corner(veh: Reader, prefix: str, base_dir: Path) -> tuple[CornerSpec, dict[
         if damper != "linear" and r.has("motion_ratio"):
             values["motion_ratio"] = r.number("motion_ratio", positive=True)
         if damper == "table":
-            path = (base_dir / r.string("path")).resolve()
+            path = _path(r, "path", base_dir)
             source = str(path)
             curve = read_damper_table(path, file=r.file, key=r.sub("path"))
             table = (tuple(curve.velocity_mps.tolist()), tuple(curve.force_n.tolist()))
@@ -96,7 +107,7 @@ def _corner(veh: Reader, prefix: str, base_dir: Path) -> tuple[CornerSpec, dict[
                     raise r.error(key, "only for kind: progressive")
                 values["spring_" + key] = r.number(key, minimum=0.0)
         if spring == "table":
-            path = (base_dir / r.string("path")).resolve()
+            path = _path(r, "path", base_dir)
             x, f = read_stop_table(path, file=r.file, key=r.sub("path"), what="spring table")
             if np.any(np.diff(f) <= 0):
                 raise InputError(
@@ -123,7 +134,7 @@ def _corner(veh: Reader, prefix: str, base_dir: Path) -> tuple[CornerSpec, dict[
             if r.has("table"):
                 if r.has("stiffness"):
                     raise r.error("table", "give a stiffness or a table, not both")
-                path = (base_dir / r.string("table")).resolve()
+                path = _path(r, "table", base_dir)
                 x, f = read_stop_table(path, file=r.file, key=r.sub("table"))
                 tables[stop] = (tuple(x.tolist()), tuple(f.tolist()))
             elif r.has("stiffness"):
@@ -145,15 +156,28 @@ def _corner(veh: Reader, prefix: str, base_dir: Path) -> tuple[CornerSpec, dict[
     return spec, values
 
 
-def _read_rows(path: Path, fail) -> tuple[np.ndarray, np.ndarray]:
-    """Two columns of numbers: ``#`` comments and one header line allowed, commas or
-    whitespace; at least two rows, finite, the first column strictly rising."""
-    if not path.is_file():
-        raise fail("no such file")
-    if path.stat().st_size > MAX_TABLE_BYTES:
-        raise fail(f"larger than {MAX_TABLE_BYTES} bytes")
+def _path(r: Reader, key: str, base_dir: Path) -> Path:
+    """A table's path, relative to the scenario's folder, resolved (a NUL byte, a link
+    loop or a name the system refuses is an error naming the key)."""
     try:
-        text = path.read_text(encoding="utf-8")
+        return (base_dir / r.string(key)).resolve()
+    except (OSError, RuntimeError, ValueError) as exc:
+        raise r.error(key, f"cannot resolve the path ({exc})") from None
+
+
+def _read_rows(
+    path: Path, fail, limits: tuple[tuple[str, float], tuple[str, float]]
+) -> tuple[np.ndarray, np.ndarray]:
+    """Two columns of numbers: ``#`` comments and one header line allowed, commas or
+    whitespace, a UTF-8 byte-order mark read as such; at least two rows, finite, each
+    column within its physical limit (``limits``: (what, largest |value|) per column),
+    the first column strictly rising."""
+    try:
+        if not path.is_file():
+            raise fail("no such file" if not path.exists() else "not a regular file")
+        if path.stat().st_size > MAX_TABLE_BYTES:
+            raise fail(f"larger than {MAX_TABLE_BYTES} bytes")
+        text = path.read_text(encoding="utf-8-sig")
     except (OSError, UnicodeDecodeError) as exc:
         raise fail(f"cannot read it ({exc})") from None
     rows: list[tuple[float, float]] = []
@@ -178,6 +202,10 @@ def _read_rows(path: Path, fail) -> tuple[np.ndarray, np.ndarray]:
         raise fail(f"{len(rows)} points exceed the limit {MAX_TABLE_POINTS}")
     x = np.array([r[0] for r in rows])
     y = np.array([r[1] for r in rows])
+    for column, (what, limit) in zip((x, y), limits, strict=True):
+        worst = float(np.max(np.abs(column)))
+        if worst > limit:
+            raise fail(f"{what} {worst:g} is beyond any vehicle (at most {limit:g})")
     steps = np.diff(x)
     if np.any(steps == 0):
         raise fail(f"{x[1:][steps == 0][0]:g} is repeated in the first column")
@@ -199,7 +227,7 @@ def read_stop_table(
     def fail(problem: str) -> InputError:
         return InputError(f"{what} {path.name}: {problem}", file=file, key=key)
 
-    x, f = _read_rows(path, fail)
+    x, f = _read_rows(path, fail, (("deflection (m)", PHYSICAL_LIMITS["m"]), FORCE))
     if x[0] != 0.0 or f[0] != 0.0:
         raise fail(f"must start at (0 m, 0 N), the first contact; starts at ({x[0]:g}, {f[0]:g})")
     if np.any(np.diff(f) < 0):
@@ -222,7 +250,7 @@ def read_damper_table(path: Path, *, file: str, key: str) -> DamperCurve:
     def fail(problem: str) -> InputError:
         return InputError(f"damper table {path.name}: {problem}", file=file, key=key)
 
-    v, f = _read_rows(path, fail)
+    v, f = _read_rows(path, fail, (("velocity (m/s)", PHYSICAL_LIMITS["m/s"]), FORCE))
     if not (v[0] < 0 < v[-1]):
         raise fail("must span compression (v < 0) and extension (v > 0)")
     wrong = f * v < 0

@@ -55,7 +55,7 @@ def load(path: str | Path) -> Scenario:
             raise InputError("not a regular file", file=name)
         if path.stat().st_size > MAX_SCENARIO_BYTES:
             raise InputError(f"larger than {MAX_SCENARIO_BYTES} bytes", file=name)
-        text = path.read_text(encoding="utf-8")
+        text = path.read_text(encoding="utf-8-sig")
     except OSError as exc:
         raise InputError(f"cannot read scenario ({exc.strerror or exc})", file=name) from None
     except UnicodeDecodeError:
@@ -70,6 +70,22 @@ def load(path: str | Path) -> Scenario:
         problem = getattr(exc, "problem", None) or "invalid YAML"
         raise InputError(f"YAML syntax error: {problem}", file=name, key=where) from None
     return from_mapping(data, file=name, base_dir=path.resolve().parent)
+
+
+MAX_NAME = 100  # characters: a name is a label and part of a log's file name
+
+
+def _name(top: Reader, default: str) -> str:
+    """The scenario's name: printable text, no path separator, at most MAX_NAME long (it
+    names the log file, and the terminal prints it)."""
+    name = top.string("name", default or "scenario")
+    if len(name) > MAX_NAME:
+        raise top.error("name", f"{len(name)} characters; at most {MAX_NAME}")
+    if not name.isprintable() or any(c in name for c in "/\\"):
+        raise top.error("name", "must be printable text without a path separator")
+    if name.strip(". ") == "":
+        raise top.error("name", "must name something, not only dots")
+    return name
 
 
 def from_mapping(data: Any, *, file: str = "<memory>", base_dir: Path = Path()) -> Scenario:
@@ -102,7 +118,7 @@ def from_mapping(data: Any, *, file: str = "<memory>", base_dir: Path = Path()) 
             "nsga2",
         },
     )
-    scenario_name = top.string("name", Path(file).stem)
+    scenario_name = _name(top, Path(file).stem)
 
     raw_vehicle = top.raw("vehicle", {})
     # the kind comes from the MJCF: the model first, then the keys of that kind only

@@ -26,6 +26,8 @@ from suspga.ride.objectives import (
 )
 from suspga.vehicles.base import Kind
 
+MAX_WEIGHT = 1e9  # an objective weight or penalty factor; beyond, a typo
+
 
 def read_objective(data: Any, file: str, kind: Kind) -> ObjectiveSpec:
     r = Reader(
@@ -45,6 +47,10 @@ def read_objective(data: Any, file: str, kind: Kind) -> ObjectiveSpec:
         if not isinstance(raw, list) or len(raw) != 5:
             raise r.error("alpha", "must be a list of five numbers a1..a5")
         alpha = tuple(number(v, r, "alpha", minimum=0.0) for v in raw)
+        if max(alpha) > MAX_WEIGHT:
+            raise r.error(
+                "alpha", f"{max(alpha):g} is beyond any weighting (at most {MAX_WEIGHT:g})"
+            )
     lim = Reader(r.raw("limits", {}), file, "objective.limits", set(PAPER_LIMITS))
     limits = {k: lim.number(k, v, positive=True) for k, v in PAPER_LIMITS.items()}
     metric = r.choice("metric", list(kind.metrics), kind.default_metric)
@@ -52,6 +58,9 @@ def read_objective(data: Any, file: str, kind: Kind) -> ObjectiveSpec:
     if r.has("weights"):
         w = Reader(r.raw("weights"), file, "objective.weights", set(kind.metrics))
         weights = {k: w.number(k) for k in w.data}
+        for k, value in weights.items():
+            if abs(value) > MAX_WEIGHT:
+                raise w.error(k, f"{value:g} is beyond any weighting (at most {MAX_WEIGHT:g})")
         if not weights:
             raise r.error("weights", "needs at least one metric")
     elif objective_kind == "weighted":
@@ -181,7 +190,7 @@ def read_pareto(top: Reader, file: str, kind: Kind) -> ParetoSpec:
         ref = r.raw("reference")
         if not isinstance(ref, list) or len(ref) != len(raw):
             raise r.error("reference", f"must be a list of {len(raw)} numbers, one per objective")
-        reference = tuple(number(v, r, "reference") for v in ref)
+        reference = tuple(number(v, r, "reference", positive=True) for v in ref)
     defaults = ParetoSpec(objectives=tuple(raw))
     return ParetoSpec(
         objectives=tuple(raw),

@@ -47,7 +47,7 @@ def read_mjcf(path: Path, veh: Reader) -> tuple[str, Kind]:
     if path.stat().st_size > MAX_SCENARIO_BYTES * 8:
         raise veh.error("model", f"MJCF {path} is larger than {MAX_SCENARIO_BYTES * 8} bytes")
     try:
-        text = path.read_text(encoding="utf-8")
+        text = path.read_text(encoding="utf-8-sig")
         root = ET.fromstring(text)
     except (OSError, UnicodeDecodeError) as exc:
         raise veh.error("model", f"cannot read MJCF {path.name} ({exc})") from None

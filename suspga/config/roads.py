@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 
 from suspga.config.yaml_reader import Reader, number
+from suspga.errors import InputError
 from suspga.roads import files as road_files
 from suspga.roads import iso8608
 from suspga.roads.events import SHAPES, Event, EventRoad
@@ -37,7 +38,7 @@ TWO_TRACK_KEYS = {"kind", "left", "right", "envelope"}
 TRACK_KEYS = {"width", "coherence"}
 ALL_EVENT_KEYS = {"length", "depth", "height", "ramp"}
 MAX_ENVELOPE_M = 1.0  # a tyre's contact length is 0.1-0.3 m
-MAX_ROAD_SAMPLES = 20_000_000
+MAX_ROAD_SAMPLES = 4_000_000  # synthesised samples, both paths: about 1 GB at the peak
 
 
 ROAD_KEYS = SINE_KEYS | FILE_KEYS | ISO_KEYS | EVENT_KEYS | TWO_TRACK_KEYS
@@ -76,17 +77,24 @@ def read_road(data: Any, file: str, base_dir: Path, key: str = "road") -> Road:
         channel = r.number(channel_key, 1.0, minimum=1.0)
         if channel != int(channel):
             raise r.error(channel_key, f"must be a whole number, got {channel:g}")
-        profile = road_files.read_road_file(
-            road_path,
-            fmt=r.choice("format", road_files.FORMATS, "auto"),
-            distance_units=(
-                r.choice("distance_units", units, both) if r.has("distance_units") else both
-            ),
-            elevation_units=(
-                r.choice("elevation_units", units, both) if r.has("elevation_units") else both
-            ),
-            channel=int(channel),
+        fmt = r.choice("format", road_files.FORMATS, "auto")
+        distance_units = (
+            r.choice("distance_units", units, both) if r.has("distance_units") else both
         )
+        elevation_units = (
+            r.choice("elevation_units", units, both) if r.has("elevation_units") else both
+        )
+        try:
+            profile = road_files.read_road_file(
+                road_path,
+                fmt=fmt,
+                distance_units=distance_units,
+                elevation_units=elevation_units,
+                channel=int(channel),
+            )
+        except InputError as exc:  # the road file's own problem, under the scenario's key
+            where = f"{exc.key}: " if exc.key else ""
+            raise r.error("path", f"{road_path.name}: {where}{exc.problem}") from None
         return ProfileRoad(profile=profile, source=f"{road_path} channel {int(channel)}")
 
     if not r.has("right_channel"):
@@ -112,6 +120,11 @@ def _two_track_road(r: Reader, base_dir: Path) -> TwoTrackRoad:
     for side in TRACKS:
         if side not in roads:
             roads[side] = FlatRoad(next(iter(roads.values())).length_m)
+    left, right = roads["left"].length_m, roads["right"].length_m
+    if abs(left - right) > 1e-6 * max(left, right):
+        raise r.error(
+            "right", f"the paths are {left:g} m and {right:g} m long: give both the same length"
+        )
     names = " | ".join(
         f"{side}: {getattr(roads[side], 'source', '') or type(roads[side]).__name__}"
         for side in TRACKS
@@ -182,9 +195,12 @@ def _iso_road(r: Reader) -> ProfileRoad:
             raise r.error("gd_n0", f"{gd_n0:g} m^3 is far beyond class H; units are m^3")
     length = r.number("length", positive=True)
     spacing = r.number("spacing", 0.1, positive=True)
-    if length / spacing > MAX_ROAD_SAMPLES:
+    samples = length / spacing * (2 if r.has("tracks") else 1)
+    if samples > MAX_ROAD_SAMPLES:
         raise r.error(
-            "length", f"{length / spacing:.3g} samples exceed the limit {MAX_ROAD_SAMPLES}"
+            "length",
+            f"{samples:.3g} samples (length / spacing, both paths) exceed the limit "
+            f"{MAX_ROAD_SAMPLES}",
         )
     seed = r.number("seed", 0.0, minimum=0.0)
     if seed != int(seed):

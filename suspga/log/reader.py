@@ -17,6 +17,7 @@ import numpy as np
 from mcap.exceptions import EndOfFile, McapError
 from mcap.records import Attachment, Channel, Footer, Message, Metadata
 from mcap.stream_reader import StreamReader
+from zstandard import ZstdError
 
 from suspga.errors import InputError
 from suspga.log.schema import METADATA, RESPONSE_LABELS, SCHEMA_VERSION
@@ -167,6 +168,14 @@ def read_log(path: Path) -> RunRecord:
                 raise InputError(f"corrupt log: {exc}", file=str(path)) from None
             if not record.counts and not record.metadata:
                 raise InputError(f"not a readable MCAP log: {exc}", file=str(path)) from None
+        except (KeyError, ValueError, TypeError, AttributeError, RuntimeError, ZstdError) as exc:
+            # a chunk that does not decompress, a record
+            # naming a channel never written, a message that is not JSON: damage
+            raise InputError(
+                f"corrupt log ({type(exc).__name__}: {str(exc)[:120]})", file=str(path)
+            ) from None
+        except OSError as exc:
+            raise InputError(f"cannot read log ({exc.strerror or exc})", file=str(path)) from None
     if not record.metadata:
         raise InputError("not a suspga log (no suspga metadata)", file=str(path))
     if not record.metadata.get("schema_version", "1").isdigit() or (

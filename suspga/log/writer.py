@@ -33,9 +33,11 @@ GA state, fronts) at the start, in the order written, their wall-clock time in t
 
 from __future__ import annotations
 
+import functools
 import json
 import os
 import platform
+import re
 import tempfile
 import time
 from collections.abc import Mapping, Sequence
@@ -68,9 +70,11 @@ IMPROVEMENT_RATE_HZ = 20.0  # the responses logged at every new best: lighter
 
 
 def default_log_path(scen: Scenario, seed: int, folder: Path = Path("logs")) -> Path:
-    """``logs/<scenario>-<UTC time>-seed<N>.mcap``."""
+    """``logs/<scenario>-<UTC time>-seed<N>.mcap``, the name made a safe file name (letters,
+    digits, ``.``, ``_`` and ``-``; anything else becomes ``-``)."""
     stamp = datetime.now(UTC).strftime("%Y%m%dT%H%M%SZ")
-    return folder / f"{scen.name}-{stamp}-seed{seed}.mcap"
+    stem = re.sub(r"[^A-Za-z0-9._-]", "-", scen.name).lstrip(".-") or "scenario"
+    return folder / f"{stem}-{stamp}-seed{seed}.mcap"
 
 
 def check_writable(path: Path, flag: str = "--log") -> None:
@@ -92,13 +96,43 @@ def check_writable(path: Path, flag: str = "--log") -> None:
         raise InputError(f"less than 16 MB free in {folder}", file=flag)
 
 
+class LogWriteError(InputError):
+    """The log could not be written (a full disk, a lost device)."""
+
+
+def _guarded(method):
+    """A RunLog method whose write failure is one clear error: what happened, and that
+    the file is readable to its last complete generation and resumes from there."""
+
+    @functools.wraps(method)
+    def wrapper(self: RunLog, *args, **kwargs):
+        try:
+            return method(self, *args, **kwargs)
+        except (RuntimeError, OSError) as exc:
+            self.failed = True
+            done = self._generation - 1
+            raise LogWriteError(
+                f"writing the log failed ({str(exc)[:100]}); it is readable to generation "
+                f"{done} and continues with: suspga optimize --resume {self.path}",
+                file=str(self.path),
+            ) from None
+
+    return wrapper
+
+
 def road_csv(scen: Scenario) -> bytes:
-    """The scenario's road profile as the log attaches it (``road.csv``): every float
-    written with ``repr``, so that it reads back to the bit."""
+    """The road the run drove as the log attaches it (``road.csv``): the profile's
+    samples up to the farthest point a tyre reached (the fastest speed's run, its
+    contact length and one sample more), every float written with ``repr`` so that
+    it reads back to the bit; a run over 2 s of a long measured road attaches 2 s of it."""
     profile = as_profile(scen.road)
+    dt = scen.simulation.timestep_s
+    reach = max(v * (scen.at_speed(v).nstep - 1) * dt for v in scen.speeds)
+    reach += scen.road_envelope_m
+    end = int(np.searchsorted(profile.distance_m, profile.distance_m[0] + reach, "right")) + 1
     rows = "\n".join(
         f"{float(d)!r},{float(z)!r}"
-        for d, z in zip(profile.distance_m, profile.elevation_m, strict=True)
+        for d, z in zip(profile.distance_m[:end], profile.elevation_m[:end], strict=True)
     )
     return f"distance_m,elevation_m\n{rows}\n".encode()
 
@@ -159,6 +193,7 @@ class RunLog:
         }
         self._generation = 0
         self._index = 0
+        self.failed = False
         self._best: float = float("inf")
         self.closed = False
         self._write_header(seed, argv, settings or {})
@@ -171,10 +206,15 @@ class RunLog:
         self.close()
 
     def close(self) -> None:
-        """Finishes the file (summary, indexes, CRCs)."""
+        """Finishes the file (summary, indexes, CRCs). A log whose writing failed (a
+        full disk) is left as it is: readable to its last complete generation."""
         if not self.closed:
-            self._writer.close()
             self.closed = True
+            try:
+                self._writer.close()
+            except (RuntimeError, OSError):
+                if not self.failed:
+                    raise
 
     # --- contents --------------------------------------------------------------------
     def _write_header(self, seed: int, argv: Sequence[str], settings: Mapping[str, object]):
@@ -211,6 +251,7 @@ class RunLog:
             self._attach(name, media, data, self.start_ns)
         self._writer.flush()
 
+    @_guarded
     def individuals(self, records: Sequence[Record]) -> None:
         """Listener for :class:`~suspga.optim.problem.CachedObjective`: logs each record."""
         names = self.scenario_genes
@@ -235,6 +276,7 @@ class RunLog:
     def scenario_genes(self) -> tuple[str, ...]:
         return tuple(g.name for g in self.scenario.genes)
 
+    @_guarded
     def state(self, snapshot: GAState, elapsed_s: float) -> None:
         """Logs the GA state after a generation (flushed with the generation)."""
         self._channels["/suspga/state"].log(
@@ -247,6 +289,7 @@ class RunLog:
             log_time=self.start_ns,
         )
 
+    @_guarded
     def carry_over(self, record: RunRecord, upto: int) -> None:
         """Copies a previous log's generations 0..upto into this one (for resume), in
         this version's message shapes (the reader reads every version alike)."""
@@ -276,6 +319,7 @@ class RunLog:
         self._best = min(finite, default=float("inf"))
         self._writer.flush()
 
+    @_guarded
     def generation(self, stats: GenerationStats, best_genes: np.ndarray) -> bool:
         """Logs a finished generation and flushes; returns True if the best improved."""
         names = self.scenario_genes
@@ -302,6 +346,7 @@ class RunLog:
         self._writer.flush()
         return improved
 
+    @_guarded
     def front(self, entry: FrontStats, objectives: Sequence[str]) -> None:
         """Logs an NSGA-II generation: its statistics and its front; flushes."""
         self._channels["/suspga/pareto/front"].log(
@@ -311,6 +356,7 @@ class RunLog:
         first = entry.genes[0] if len(entry.genes) else np.full(len(self.scenario_genes), np.nan)
         self.generation(entry.stats, first)
 
+    @_guarded
     def final_front(
         self, result: ParetoResult, objectives: Sequence[str], weighted: Mapping | None
     ) -> None:
@@ -347,6 +393,7 @@ class RunLog:
             ],
         }
 
+    @_guarded
     def response(
         self,
         topic: str,
@@ -379,6 +426,7 @@ class RunLog:
                 log_time=self.start_ns + round(t * scene.NS),
             )
 
+    @_guarded
     def replay(
         self,
         responses: Responses,
@@ -401,6 +449,7 @@ class RunLog:
             self._replay[topic].log(message, log_time=log_time)
         self._writer.flush()
 
+    @_guarded
     def attach_best(self, design: Mapping[str, float]) -> None:
         """Attaches ``best.xml``: the model of the best design, as simulated."""
         self._attach(

@@ -221,7 +221,12 @@ def run_ga(
     if params.polish and reason in POLISHED_STOPS and np.isfinite(best_f) and not polished:
         # logged as one more generation, so that the log's counts are the run's
         step = POLISH_MIN_STEP if reason == "model_converged" else POLISH_STEP
-        best_x, best_f = _polish(problem, params.batch, best_x, best_f, step=step)
+        # the generation limit bounds the polish too: at most the simulations the
+        # limit allows the GA itself, so a short run stays short
+        best_x, best_f = _polish(
+            problem, params.batch, best_x, best_f, step=step,
+            max_simulations=_budget(history, params),
+        )  # fmt: skip
         ga.adopt(best_x, best_f)
         record(polish=True)
     return GAResult(
@@ -245,10 +250,11 @@ def _polish(
     *,
     step: float,
     rounds: int | None = None,
+    max_simulations: int | None = None,
 ) -> tuple[np.ndarray, float]:
     """The GA's polish from (x (d,), f): a compass search from ``step`` down to
     POLISH_MIN_STEP of each gene's range, in batches of the run's width, at most
-    ``rounds`` rounds (None: to its end)."""
+    ``rounds`` rounds (None: to its end) and ``max_simulations`` new designs."""
     return compass_search(
         problem,
         x,
@@ -258,7 +264,14 @@ def _polish(
         width=max(1, batch),
         diagonals=POLISH_DIAGONALS,
         rounds=rounds,
+        max_simulations=max_simulations,
     )
+
+
+def _budget(history: Sequence[GenerationStats], params: GAParams) -> int:
+    """The simulations a run's generation limit allows: its initial population's and
+    every generation's children (``children``)."""
+    return history[0].simulations + params.generations * children(params)
 
 
 def _after_check(

@@ -19,6 +19,7 @@ def compass_search(
     width: int = 1,
     diagonals: bool = False,
     rounds: int | None = None,
+    max_simulations: int | None = None,
 ) -> tuple[np.ndarray, float]:
     """A bound-aware compass (pattern) search in normalised coordinates: from the
     point, try each gene up and down by ``step`` of its range (clipped onto the
@@ -46,7 +47,9 @@ def compass_search(
 
     ``rounds``: stop after this many rounds (None: when the step falls below
     ``min_step``); a width for which :func:`compass_certifies` holds needs one round
-    to show that nothing near the point is better.
+    to show that nothing near the point is better. ``max_simulations``: the search
+    stops before a round whose new designs would take it past this many simulations
+    (None: no limit).
 
     Returns:
         (the best genes, their objective): the very array evaluated, or a copy of
@@ -60,6 +63,7 @@ def compass_search(
     longer = min(2, lengths // 4)  # steps longer than h in a wide batch
     h, directions = step, axes
     left = np.inf if rounds is None else rounds
+    first = problem.simulations
     while h >= min_step and left > 0:
         left -= 1
         scales = _lengths(h, longer, lengths, min_step)
@@ -68,6 +72,10 @@ def compass_search(
         moved = np.any(trial != u, axis=1)
         trial, scale_of = trial[moved], scale_of[moved]
         designs = space.denormalise(trial)
+        if max_simulations is not None:
+            fresh = len({row.tobytes() for row in designs if problem.lookup(row) is None})
+            if problem.simulations - first + fresh > max_simulations:
+                break
         values = problem(designs) if len(trial) else np.empty(0)
         k = int(np.argmin(values)) if len(values) else -1
         if k >= 0 and values[k] < f:

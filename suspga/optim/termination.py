@@ -6,11 +6,14 @@ Each rule's ``check(history)`` returns a reason string to stop, or ``None``.
 
 from __future__ import annotations
 
+import time
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Protocol
 
 import numpy as np
+
+STOP_GRACE_S = 3.0  # how long a stop request waits for the generation it fell in
 
 
 @dataclass(frozen=True)
@@ -113,17 +116,34 @@ def first_reason(rules: Sequence[StopRule], history: Sequence[GenerationStats]) 
     return None
 
 
+class RunStopped(Exception):
+    """A stop request that a generation too long to finish could not wait for: the run
+    ends in the middle of it (its log holds every generation before)."""
+
+    def __init__(self, reason: str):
+        super().__init__(reason)
+        self.reason = reason
+
+
 class StopRequest:
     """Stop after the current generation when asked (a signal handler calls :meth:`request`).
 
-    ``check`` reports ``"interrupted"`` (SIGINT) or ``"terminated"`` (SIGTERM).
+    ``check`` reports ``"interrupted"`` (SIGINT) or ``"terminated"`` (SIGTERM). A
+    generation still running :data:`STOP_GRACE_S` after the request is cut short
+    between its evaluation chunks (:meth:`overdue`; :class:`RunStopped`).
     """
 
     def __init__(self):
         self.reason: str | None = None
+        self.at: float | None = None
 
     def request(self, reason: str) -> None:
-        self.reason = self.reason or reason
+        if self.reason is None:
+            self.reason, self.at = reason, time.monotonic()
+
+    def overdue(self) -> bool:
+        """Asked more than STOP_GRACE_S ago: the run may not wait for its generation."""
+        return self.at is not None and time.monotonic() - self.at > STOP_GRACE_S
 
     def check(self, history: Sequence[GenerationStats]) -> str | None:
         return self.reason

@@ -22,6 +22,8 @@ from __future__ import annotations
 import math
 import re
 import stat
+import warnings
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
@@ -32,6 +34,7 @@ from suspga.roads.profile import UNITS_TO_M, Profile
 MAX_FILE_BYTES = 512 * 1024 * 1024
 MAX_ABS_ELEVATION_M = 1.0e4
 _SPLIT = re.compile(r"[,;\t ]+")
+_EDGES = re.compile(r"^[,;\t ]+|[,;\t ]+$|\r", re.MULTILINE)
 
 
 FORMATS = ("auto", "columns", "erd")
@@ -66,12 +69,10 @@ def read_road_file(
     Returns:
         The profile in metres.
     """
-    text = _read_text(path)
-    if fmt == "erd" or (fmt == "auto" and text.lstrip().startswith(ERD_MAGIC)):
+    if fmt == "erd" or (fmt == "auto" and _starts_erd(path)):
+        text = _read_text(path)
         return _parse_erd(text, str(path), distance_units, elevation_units, channel)
-    return _parse_columns(
-        text, str(path), distance_units or "m", elevation_units or "m", channel=channel
-    )
+    return _parse_column_file(path, distance_units or "m", elevation_units or "m", channel=channel)
 
 
 def read_profile(path: Path, *, distance_units: str = "m", elevation_units: str = "m") -> Profile:
@@ -89,7 +90,7 @@ def read_profile(path: Path, *, distance_units: str = "m", elevation_units: str 
         InputError: unreadable file, non-numeric or non-finite values, fewer than two
             samples, distances not strictly increasing, absurd magnitudes.
     """
-    return _parse_columns(_read_text(path), str(path), distance_units, elevation_units)
+    return _parse_column_file(path, distance_units, elevation_units)
 
 
 def _read_text(path: Path) -> str:
@@ -112,21 +113,164 @@ def _read_text(path: Path) -> str:
         raise InputError("not UTF-8 text", file=name) from None
 
 
-def _parse_columns(
-    text: str, name: str, distance_units: str, elevation_units: str, *, channel: int = 1
+BLOCK_BYTES = 1024 * 1024  # a column file is read this much at a time
+
+
+def _open_regular(path: Path) -> tuple[int, str]:
+    """The file's size; refuses what is no regular file or too large to be a profile."""
+    name = str(path)
+    try:
+        info = path.stat()
+    except (OSError, ValueError) as exc:
+        raise InputError(f"cannot read road file ({getattr(exc, 'strerror', None) or exc})",
+                         file=name) from None  # fmt: skip
+    if not stat.S_ISREG(info.st_mode):  # devices, FIFOs, folders: never read
+        raise InputError("not a regular file", file=name)
+    if info.st_size > MAX_FILE_BYTES:
+        raise InputError(f"file is {info.st_size} bytes, more than {MAX_FILE_BYTES}", file=name)
+    return info.st_size, name
+
+
+def _blocks(path: Path, name: str) -> Iterator[tuple[int, str]]:
+    """The file's text in blocks of whole lines: (the first line's number, the text),
+    UTF-8 with an optional byte-order mark; binary data is refused."""
+    lineno, carry, first = 1, b"", True
+    try:
+        with path.open("rb") as handle:
+            while True:
+                block = handle.read(BLOCK_BYTES)
+                if first:
+                    block = block.removeprefix(b"\xef\xbb\xbf")
+                    first = False
+                if b"\x00" in block:
+                    raise InputError("binary data, not a text profile", file=name)
+                data = carry + block
+                cut = data.rfind(b"\n") + 1 if block else len(data)
+                whole, carry = data[:cut], data[cut:]
+                if whole:
+                    try:
+                        text = whole.decode("utf-8")
+                    except UnicodeDecodeError:
+                        raise InputError("not UTF-8 text", file=name) from None
+                    yield lineno, text
+                    lineno += whole.count(b"\n")
+                if not block:
+                    return
+    except OSError as exc:
+        raise InputError(f"cannot read road file ({exc.strerror or exc})", file=name) from None
+
+
+def _count_rows(path: Path, name: str) -> int:
+    """An upper bound on the data rows (the file's lines), counted in one pass."""
+    lines = 0
+    for _, text in _blocks(path, name):
+        lines += text.count("\n") + 1
+    return lines
+
+
+def _parse_column_file(
+    path: Path, distance_units: str, elevation_units: str, *, channel: int = 1
 ) -> Profile:
-    rows: list[tuple[float, float]] = []
-    for lineno, line in enumerate(text.splitlines(), start=1):
+    """A column file read in blocks into two float64 arrays sized once (a first pass
+    counts the lines), so that memory stays near the two columns' own size whatever the
+    file's; each block is parsed in one vectorised pass, and line by line (for the
+    error's line number) only when that pass finds a problem."""
+    _, name = _open_regular(path)
+    capacity = _count_rows(path, name)
+    distance = np.empty(capacity)
+    elevation = np.empty(capacity)
+    rows = 0
+    columns: int | None = None  # fields per data row, from the first one
+    for lineno, text in _blocks(path, name):
+        if columns is None:
+            # header lines before the first numeric row: parse this block line by line
+            rows = _parse_lines(text, lineno, name, channel, distance, elevation, rows,
+                                elevation_units)  # fmt: skip
+            if rows:
+                columns = -1  # known from here: the vectorised pass checks the count
+            continue
+        fast = _parse_block(text, channel, elevation_units)
+        if fast is None or (rows and fast[0].size and fast[0][0] <= distance[rows - 1]):
+            rows = _parse_lines(text, lineno, name, channel, distance, elevation, rows,
+                                elevation_units)  # fmt: skip
+            continue
+        d, e = fast
+        distance[rows : rows + d.size] = d
+        elevation[rows : rows + d.size] = e
+        rows += d.size
+    if rows < 2:
+        raise InputError(f"needs at least two samples, found {rows}", file=name)
+    distance, elevation = distance[:rows], elevation[:rows]
+    distance *= UNITS_TO_M[distance_units]
+    elevation *= UNITS_TO_M[elevation_units]
+    return Profile(distance_m=distance, elevation_m=elevation)
+
+
+def _parse_block(
+    text: str, channel: int, elevation_units: str
+) -> tuple[np.ndarray, np.ndarray] | None:
+    """A block of data rows in one pass: (distance, elevation) in file units, or None
+    when any row is unusual (a comment, another column count, a bad or falling value),
+    for the line-by-line pass to name it."""
+    if "#" in text:
+        return None
+    # one space between fields, none at a line's ends, blank lines gone: every row then
+    # has width - 1 spaces, counted in bytes without a Python object per field
+    normal = text.encode("ascii", "replace")
+    if any(c in normal for c in (b",", b";", b"\t", b"\r", b"  ", b"\n ", b" \n", b"\n\n")):
+        normal = _SPLIT.sub(" ", _EDGES.sub("", text)).encode("ascii", "replace")
+        normal = re.sub(rb"\n+", b"\n", normal)
+    normal = normal.strip(b"\n ")
+    if not normal:
+        return None
+    raw = np.frombuffer(normal, dtype=np.uint8)
+    ends = np.flatnonzero(raw == 10)
+    spaces = np.cumsum(raw == 32, dtype=np.int32)
+    per_line = np.diff(spaces[ends], prepend=0, append=spaces[-1])
+    width = int(per_line[0]) + 1
+    if np.any(per_line != width - 1):
+        return None
+    del raw, spaces
+    with warnings.catch_warnings():  # a bad token ends the parse early: counted below
+        warnings.simplefilter("ignore")
+        values = np.fromstring(normal.replace(b"\n", b" "), sep=" ")
+    if values.size != (ends.size + 1) * width:
+        return None
+    table = values.reshape(-1, width)
+    if table.shape[1] < 1 + channel:
+        return None
+    d, e = table[:, 0].copy(), table[:, channel].copy()
+    if not (np.isfinite(d).all() and np.isfinite(e).all()):
+        return None
+    if np.max(np.abs(e)) * UNITS_TO_M[elevation_units] > MAX_ABS_ELEVATION_M:
+        return None
+    if d.size > 1 and np.any(np.diff(d) <= 0):
+        return None
+    return d, e
+
+
+def _parse_lines(
+    text: str,
+    lineno: int,
+    name: str,
+    channel: int,
+    distance: np.ndarray,
+    elevation: np.ndarray,
+    rows: int,
+    elevation_units: str,
+) -> int:
+    """Parses a block line by line into the arrays from row ``rows``; returns the rows
+    now held. Header lines are skipped before the first numeric row."""
+    for number, line in enumerate(text.splitlines(), start=lineno):
         stripped = line.strip()
         if not stripped or stripped.startswith("#"):
             continue
-        fields = [f for f in _SPLIT.split(stripped) if f]
-        values = _numbers(fields)
+        values = _numbers([f for f in _SPLIT.split(stripped) if f])
         if values is None:
             if not rows:  # header lines before the data
                 continue
             raise InputError(
-                f"non-numeric value in {stripped[:40]!r}", file=name, key=f"line {lineno}"
+                f"non-numeric value in {stripped[:40]!r}", file=name, key=f"line {number}"
             )
         if len(values) < 1 + channel:
             wanted = (
@@ -134,31 +278,36 @@ def _parse_columns(
                 if channel == 1
                 else (f"{1 + channel} columns (distance and {channel} elevations)")
             )
-            raise InputError(f"expected {wanted}", file=name, key=f"line {lineno}")
+            raise InputError(f"expected {wanted}", file=name, key=f"line {number}")
         dist, elev = values[0], values[channel]
         if not (math.isfinite(dist) and math.isfinite(elev)):
-            raise InputError("non-finite value (NaN or inf)", file=name, key=f"line {lineno}")
-        elev_m = elev * UNITS_TO_M[elevation_units]
-        if abs(elev_m) > MAX_ABS_ELEVATION_M:
+            raise InputError("non-finite value (NaN or inf)", file=name, key=f"line {number}")
+        if abs(elev * UNITS_TO_M[elevation_units]) > MAX_ABS_ELEVATION_M:
             raise InputError(
                 f"elevation {elev!r} is beyond {MAX_ABS_ELEVATION_M:g} m",
                 file=name,
-                key=f"line {lineno}",
+                key=f"line {number}",
             )
-        if rows and dist <= rows[-1][0]:
+        if rows and dist <= distance[rows - 1]:
             raise InputError(
-                f"distance {dist!r} does not increase (previous {rows[-1][0]!r})",
+                f"distance {dist!r} does not increase (previous {distance[rows - 1]!r})",
                 file=name,
-                key=f"line {lineno}",
+                key=f"line {number}",
             )
-        rows.append((dist, elev))
-    if len(rows) < 2:
-        raise InputError(f"needs at least two samples, found {len(rows)}", file=name)
-    data = np.asarray(rows, dtype=float)
-    return Profile(
-        distance_m=data[:, 0] * UNITS_TO_M[distance_units],
-        elevation_m=data[:, 1] * UNITS_TO_M[elevation_units],
-    )
+        distance[rows], elevation[rows] = dist, elev
+        rows += 1
+    return rows
+
+
+def _starts_erd(path: Path) -> bool:
+    """Line 1 says ERD (the first bytes are enough to tell)."""
+    _open_regular(path)
+    try:
+        with path.open("rb") as handle:
+            head = handle.read(64)
+    except OSError as exc:
+        raise InputError(f"cannot read road file ({exc.strerror or exc})", file=str(path)) from None
+    return head.removeprefix(b"\xef\xbb\xbf").lstrip().startswith(ERD_MAGIC.encode())
 
 
 def _unit(text: str, name: str, key: str) -> str:

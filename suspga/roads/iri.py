@@ -13,6 +13,7 @@ runs as one ``scipy.signal.sosfilt`` call instead of a Python loop.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import dataclass
 
 import numpy as np
@@ -75,6 +76,39 @@ def transition(dx_m: float) -> tuple[np.ndarray, np.ndarray]:
     return s, p
 
 
+def _golden_filter(dx_m: float) -> np.ndarray:
+    """The Golden Car's relative-slope response as second-order sections, per sample of
+    smoothed slope at spacing dx_m: output after each update, Z1 - Z3 = c (S x + P u)."""
+    s, p = transition(dx_m)
+    c = np.array([1.0, 0.0, -1.0, 0.0])
+    z, poles, gain = signal.ss2zpk(s, p[:, None], (c @ s)[None, :], np.array([[c @ p]]))
+    return signal.zpk2sos(z, poles, gain)
+
+
+def _slope_setup(elevation_m: np.ndarray, dx_m: float) -> tuple[int, float]:
+    """The smoothing base k (samples in 250 mm) and the start slope Y0 (first 11 m)."""
+    k = max(1, round(BASE_LENGTH_M / dx_m))
+    i11 = min(round(INIT_LENGTH_M / dx_m), len(elevation_m) - 1)
+    return k, (elevation_m[i11] - elevation_m[0]) / (i11 * dx_m)
+
+
+def _relative_slopes(elevation_m: np.ndarray, dx_m: float) -> Iterator[tuple[int, np.ndarray]]:
+    """The relative slope in chunks of CHUNK samples, (first index, (m,) slopes): the
+    filter's state carried from chunk to chunk, so that a long profile needs no array
+    beyond its own (the same numbers as one call over the whole profile)."""
+    k, y0 = _slope_setup(elevation_m, dx_m)
+    sos = _golden_filter(dx_m)
+    state = np.zeros((sos.shape[0], 2))
+    n = len(elevation_m) - k
+    for first in range(0, n, CHUNK):
+        last = min(first + CHUNK, n)
+        slope = elevation_m[first + k : last + k] - elevation_m[first:last]
+        slope /= k * dx_m
+        slope -= y0
+        out, state = signal.sosfilt(sos, slope, zi=state)
+        yield first, out
+
+
 def relative_slope(elevation_m: np.ndarray, dx_m: float) -> np.ndarray:
     """Golden Car relative slope |Z1 - Z3| after each smoothed-slope sample.
 
@@ -85,16 +119,8 @@ def relative_slope(elevation_m: np.ndarray, dx_m: float) -> np.ndarray:
     Returns:
         (n - k,) relative slopes, m/m, for the samples k..n-1 (k = 250 mm in samples).
     """
-    k = max(1, round(BASE_LENGTH_M / dx_m))
-    slope = (elevation_m[k:] - elevation_m[:-k]) / (k * dx_m)
-    i11 = min(round(INIT_LENGTH_M / dx_m), len(elevation_m) - 1)
-    y0 = (elevation_m[i11] - elevation_m[0]) / (i11 * dx_m)
-    s, p = transition(dx_m)
-    # output after each update: Z1 - Z3 = c (S x + P u)
-    c = np.array([1.0, 0.0, -1.0, 0.0])
-    z, poles, gain = signal.ss2zpk(s, p[:, None], (c @ s)[None, :], np.array([[c @ p]]))
-    sos = signal.zpk2sos(z, poles, gain)
-    return signal.sosfilt(sos, slope - y0)
+    parts = [out for _, out in _relative_slopes(elevation_m, dx_m)]
+    return np.concatenate(parts) if parts else np.empty(0)
 
 
 def iri(profile: Profile, *, segment_m: float | None = None) -> IriResult:
@@ -114,37 +140,58 @@ def iri(profile: Profile, *, segment_m: float | None = None) -> IriResult:
         ValueError: fewer than 2 smoothed-slope samples, or irregular spacing.
     """
     dx = profile.spacing_m
-    steps = np.diff(profile.distance_m)
-    if np.max(np.abs(steps - dx)) > 1e-6 * dx + 1e-9:
+    if not _constant_spacing(profile.distance_m, dx):
         raise ValueError("IRI needs constant spacing; resample the profile first")
-    rs = np.abs(relative_slope(profile.elevation_m, dx))
-    if rs.size < 2:
+    k, _ = _slope_setup(profile.elevation_m, dx)
+    size = len(profile.elevation_m) - k
+    if size < 2:
         raise ValueError("profile too short for IRI")
-    whole = 1000.0 * float(np.mean(rs))
+    starts = np.arange(0.0, profile.length_m + 1e-9, segment_m or np.inf)
+    ends = np.minimum(starts + (segment_m or np.inf), profile.length_m)
+    sums, counts = np.zeros(len(starts)), np.zeros(len(starts), dtype=np.int64)
+    total = 0.0
+    for first, rs in _relative_slopes(profile.elevation_m, dx):
+        np.abs(rs, out=rs)
+        total += float(np.sum(rs))
+        if segment_m is not None:
+            # slope sample j ends at distance (j + k) * dx from the first sample; it
+            # belongs to the segment (start, end] that holds it (the first: [0, end])
+            at = (np.arange(first, first + rs.size) + k) * dx
+            index = np.maximum(np.searchsorted(starts, at, side="left") - 1, 0)
+            inside = at <= ends[index]
+            sums += np.bincount(index[inside], weights=rs[inside], minlength=len(starts))
+            counts += np.bincount(index[inside], minlength=len(starts))
+    whole = 1000.0 * total / size
     segments: list[IriSegment] = []
     if segment_m is not None:
-        k = len(profile.elevation_m) - rs.size
-        # slope sample j ends at distance (j + k) * dx from the first sample
-        at = (np.arange(rs.size) + k) * dx
-        edges = np.arange(0.0, profile.length_m + 1e-9, segment_m)
         station0 = float(profile.distance_m[0])
-        for start in edges:
-            end = min(start + segment_m, profile.length_m)
-            sel = (at > start) & (at <= end) if start > 0 else (at <= end)
-            if end > start and sel.any():
+        for start, end, part, count in zip(starts, ends, sums, counts, strict=True):
+            if end > start and count:
                 segments.append(
-                    IriSegment(
-                        station0 + float(start),
-                        station0 + float(end),
-                        1000.0 * float(np.mean(rs[sel])),
-                    )
-                )
+                    IriSegment(station0 + float(start), station0 + float(end),
+                               1000.0 * float(part / count))
+                )  # fmt: skip
     return IriResult(iri_m_per_km=whole, segments=tuple(segments))
 
 
+CHUNK = 1 << 18  # samples filtered and binned at a time: a long profile's memory is its own
+
+
+def _constant_spacing(distance_m: np.ndarray, dx: float) -> bool:
+    """Every step within 1e-6 of ``dx`` (checked in chunks: no copy of a long profile)."""
+    for first in range(0, distance_m.size - 1, CHUNK):
+        steps = np.diff(distance_m[first : first + CHUNK + 1])
+        if np.max(np.abs(steps - dx)) > 1e-6 * dx + 1e-9:
+            return False
+    return True
+
+
 def resample(profile: Profile, spacing_m: float | None = None) -> Profile:
-    """The profile linearly interpolated onto a constant spacing (default: its median)."""
+    """The profile linearly interpolated onto a constant spacing (default: its median);
+    a profile already at that spacing is returned as it is (no copy)."""
     dx = spacing_m or profile.spacing_m
+    if _constant_spacing(profile.distance_m, dx):
+        return profile
     n = samples_within(profile.length_m, dx)
     x = profile.distance_m[0] + np.arange(n) * dx
     return Profile(distance_m=x, elevation_m=np.interp(x, profile.distance_m, profile.elevation_m))

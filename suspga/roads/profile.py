@@ -56,7 +56,7 @@ class Profile:
     @property
     def spacing_m(self) -> float:
         """Median sample spacing, m."""
-        return float(np.median(np.diff(self.distance_m)))
+        return float(np.median(np.diff(self.distance_m), overwrite_input=True))
 
 
 @dataclass(frozen=True)

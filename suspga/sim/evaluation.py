@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from suspga.config.scenario import Scenario
+from suspga.optim.termination import RunStopped, StopRequest
 from suspga.ride.objectives import objective
 from suspga.sim.model import build_model, build_pack, pack_layout_holds
 from suspga.sim.rollout import DEFAULT_MAX_BATCH_BYTES, BatchSimulator, default_threads
@@ -48,6 +49,9 @@ class Evaluator:
         max_batch_bytes: memory budget of one chunk of trajectories, bytes.
         pack_size: designs per packed model (1: one model per design); None chooses
             per batch. Results are the same whatever it is.
+        stop: the run's stop request: once it is overdue (``StopRequest.overdue``) an
+            evaluation raises :class:`~suspga.optim.termination.RunStopped` between
+            its chunks rather than finish a generation too long to wait for.
     """
 
     def __init__(
@@ -57,8 +61,10 @@ class Evaluator:
         threads: int | None = None,
         max_batch_bytes: int = DEFAULT_MAX_BATCH_BYTES,
         pack_size: int | None = None,
+        stop: StopRequest | None = None,
     ):
         self.scenario = scenario
+        self.stop = stop
         first, *others = scenario.speeds
         # a study at several speeds: one evaluator per further speed, combined here
         self._others = [
@@ -67,6 +73,7 @@ class Evaluator:
                 threads=threads,
                 max_batch_bytes=max_batch_bytes,
                 pack_size=pack_size,
+                stop=stop,
             )
             for v in others
         ]
@@ -158,6 +165,8 @@ class Evaluator:
         best_f = np.inf
         self.last_best = None
         for start, responses in self.simulator.simulate(params):
+            if self.stop is not None and self.stop.overdue():
+                raise RunStopped(self.stop.reason)
             chunk_params = params[start : start + len(responses)]
             metrics = self.scenario.kind.ride_metrics(
                 responses, chunk_params, body_freq=self.scenario.body_freq

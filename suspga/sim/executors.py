@@ -27,6 +27,7 @@ from __future__ import annotations
 import contextlib
 import hashlib
 import itertools
+import re
 from collections.abc import Mapping, Sequence
 from typing import Protocol
 
@@ -44,7 +45,14 @@ ACTOR_POLL_S = 0.5  # s between checks that a worker whose actor is being made i
 
 def parse_executor(spec: str) -> str:
     """Checks an ``--executor`` value; returns it unchanged."""
-    if spec == "local" or spec.startswith("dask://"):
+    if spec == "local":
+        return spec
+    if spec.startswith("dask://"):
+        host, sep, port = spec.removeprefix("dask://").rpartition(":")
+        if not sep or not host or not re.fullmatch(r"[A-Za-z0-9._\-\[\]:]+", host):
+            raise InputError(f"{spec!r} is not dask://HOST:PORT", file="--executor")
+        if not port.isdigit() or not 1 <= int(port) <= 65535:
+            raise InputError(f"{spec!r}: the port must be a number in 1..65535", file="--executor")
         return spec
     if spec.startswith("dask-local:"):
         count = spec.split(":", 1)[1]

@@ -11,6 +11,7 @@ from __future__ import annotations
 import threading
 import xml.etree.ElementTree as ET
 from collections.abc import Mapping
+from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -75,8 +76,11 @@ def vehicle_spec(scen: Scenario) -> mujoco.MjSpec:
     """The scenario's MJCF as a spec, with its nonlinear components added
     (``vehicles.components``: damper actuators, stop tendons, the tyre's force
     range) and, on each such corner, sensors of its suspension's velocity and its
-    tyre's force; a scenario without components gets its MJCF as written."""
+    tyre's force; a scenario without components gets its MJCF as written. Its assets
+    (meshes, textures) resolve against the MJCF's own folder, as MuJoCo's own loader
+    does for a file."""
     model_spec = mujoco.MjSpec.from_string(scen.mjcf_xml)
+    model_spec.modelfiledir = str(Path(scen.model_path).parent)
     for corner, chosen in scen.kind.fitted():
         components.add_to_spec(model_spec, corner, chosen, scen.parameters())
         model_spec.add_sensor(

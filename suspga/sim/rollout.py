@@ -28,6 +28,16 @@ FULLPHYSICS = mujoco.mjtState.mjSTATE_FULLPHYSICS
 DEFAULT_MAX_BATCH_BYTES = 384 * 1024 * 1024  # one chunk's recorded trajectories
 MAX_PACK = 100  # designs per packed model at most (the sweep: docs/performance.md)
 SINGULAR = "no static equilibrium (singular stiffness)"
+# MuJoCo's warnings (an unstable step, a reset) belong to a design's failure reason, not
+# to the terminal or a MUJOCO_LOG.TXT in the working folder: the last one is kept here
+_WARNINGS: list[str] = []
+
+
+def _keep_warning(message: str) -> None:
+    _WARNINGS[:] = [message.strip()]
+
+
+mujoco.set_mju_user_warning(_keep_warning)
 
 
 def default_threads() -> int:
@@ -435,7 +445,11 @@ def _failure(state: np.ndarray, sensordata: np.ndarray, expected_time: np.ndarra
     first = min(bad_time[0] if bad_time.size else len(time), bad[0] if bad.size else len(time))
     if first == len(time):
         return None
-    return f"diverged at t={first * expected_time[0]:.4f} s (simulation reset or non-finite state)"
+    said = f"; MuJoCo: {_WARNINGS[0]}" if _WARNINGS else ""
+    return (
+        f"diverged at t={first * expected_time[0]:.4f} s "
+        f"(simulation reset or non-finite state{said})"
+    )
 
 
 def _force_sensors(model: mujoco.MjModel, actuator: int) -> tuple[list[int], float, float, float]:

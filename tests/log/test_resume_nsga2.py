@@ -24,7 +24,7 @@ GENERATIONS = 4
 def _scenario(tmp_path: Path, name: str) -> Path:
     """A shipped NSGA-II study on a short road with a small population."""
     data = yaml.safe_load((ROOT / "scenarios" / name).read_text())
-    data["road"]["length"] = 24.0
+    data["road"]["length"] = 12.0
     data["nsga2"] = {**data["nsga2"], "population": 8, "generations": GENERATIONS}
     path = tmp_path / name
     path.write_text(yaml.safe_dump(data))

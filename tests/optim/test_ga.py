@@ -331,7 +331,7 @@ def test_optimize_cli_table_and_flag_errors():
     for flags, words in (
         (["--population", "1"], "at least 2"),
         (["--population", "2"], "ga.elite"),
-        (["--seed", "-1"], "0 or more"),
+        (["--seed", "-1"], "must be in [0, 2^63)"),
     ):
         err = io.StringIO()
         assert main(["optimize", str(KNOWN), "--no-log", *flags], out=io.StringIO(), err=err) == 2

@@ -112,3 +112,31 @@ def test_profile_too_short_for_iri(tmp_path):
     err = io.StringIO()
     assert main(["iri", str(path)], out=io.StringIO(), err=err) == 2
     assert "too short" in err.getvalue()
+
+
+def test_a_long_profile_is_read_and_rated_in_bounded_memory(tmp_path):
+    """Reading a long column file and its IRI allocate at most twice the two float64
+    columns (traced allocations, numpy's included): the file is read in blocks into
+    arrays sized once, and the IRI filters in chunks."""
+    import tracemalloc
+
+    from suspga.roads import iri
+
+    rows = 1_500_000
+    path = tmp_path / "long.txt"
+    rng = np.random.default_rng(2)
+    np.savetxt(
+        path,
+        np.column_stack([np.arange(rows) * 0.1, np.cumsum(rng.normal(0, 1e-4, rows))]),
+        fmt=["%.3f", "%.6f"],
+    )
+    tracemalloc.start()
+    try:
+        profile = road_files.read_road_file(path)
+        result = iri.iri(iri.resample(profile), segment_m=100.0)
+        _, peak = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
+    assert len(profile.distance_m) == rows and profile.distance_m[-1] == (rows - 1) * 0.1
+    assert np.isfinite(result.iri_m_per_km) and len(result.segments) == 1500
+    assert peak <= 2 * rows * 16, peak / (rows * 16)

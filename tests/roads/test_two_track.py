@@ -128,7 +128,7 @@ def test_a_missing_right_column_names_the_line(tmp_path):
     road = {"kind": "file", "path": "two.csv", "right_channel": 2}
     with pytest.raises(InputError) as info:
         config.from_mapping(sine_mapping(road=road), base_dir=tmp_path)
-    assert "3 columns" in str(info.value) and info.value.key == "line 1"
+    assert "3 columns" in str(info.value) and "line 1" in str(info.value)
 
 
 def test_two_track_envelope_is_given_once(tmp_path):

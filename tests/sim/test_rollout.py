@@ -117,6 +117,21 @@ def test_diverging_design_is_reported_alone():
     np.testing.assert_array_equal(together.body_accel_mps2[0], alone.body_accel_mps2[0])
 
 
+def test_mujoco_warnings_go_to_the_failure_not_the_terminal(tmp_path, monkeypatch, capfd):
+    """A diverging rollout prints nothing and writes no MUJOCO_LOG.TXT: MuJoCo's warning
+    is part of the design's failure reason."""
+    monkeypatch.chdir(tmp_path)
+    scen = config.from_mapping(sine_mapping(road__length=48.8))
+    model = build_model(scen)
+    model.opt.integrator = mujoco.mjtIntegrator.mjINT_RK4
+    with BatchSimulator(model, scen.kind, scen.road_input(), nthread=2) as sim:
+        run = sim.simulate_chunk([scen.parameters(SPREAD[1])] * 3)
+    assert all("diverged" in f and "MuJoCo:" in f for f in run.failure), run.failure
+    out, err = capfd.readouterr()
+    assert "WARNING" not in out + err
+    assert not any(tmp_path.iterdir())
+
+
 def test_failed_design_gets_worst_objective():
     checked = config.from_mapping(sine_mapping(road__length=48.8))
     # the loader refuses RK4 at this timestep; build the unstable scenario directly
