@@ -258,7 +258,8 @@ def optimize(
             ``False`` stops the run there (``stop_reason`` ``callback``; the log is
             finished as after Ctrl-C).
         stop: a stop request that another thread or a signal handler may set; the run
-            stops after the current generation with its reason.
+            stops after the current generation with its reason, or raises
+            ``RunStopped`` if that generation is still running STOP_GRACE_S later.
         argv: the command line, recorded in the log's metadata.
 
     Returns:

@@ -859,9 +859,16 @@ if mode == "full":
     except OSError:
         pass
 _, err = proc.communicate(timeout=300)
+result = {"status": proc.returncode, "stderr": err}
 if mode == "full":
     (Path(sys.argv[4]) / "cut.mcap").write_bytes((disk / "run.mcap").read_bytes())
-print(json.dumps({"status": proc.returncode, "stderr": err}))
+else:  # a report into the read-only folder, from a log elsewhere
+    report = subprocess.run(
+        [sys.executable, "-m", "suspga", "report", sys.argv[4], "--out", str(disk / "figures")],
+        capture_output=True, text=True,
+    )
+    result["report"] = {"status": report.returncode, "stderr": report.stderr}
+print(json.dumps(result))
 """
 
 
@@ -903,12 +910,15 @@ def test_a_full_disk_is_one_line_and_the_log_resumes(tmp_path):
         assert getattr(resumed, key) == getattr(whole, key), key
 
 
-def test_a_read_only_folder_is_one_line(tmp_path):
+def test_a_read_only_folder_is_one_line(tmp_path, a_log):
     scen = tmp_path / "run.yaml"
     scen.write_text(yaml.safe_dump(SHORT))
-    got = _in_namespace(tmp_path, str(scen), "ro")
+    got = _in_namespace(tmp_path, str(scen), "ro", str(a_log))
     assert got["status"] == 2, got
     assert got["stderr"].count("\n") == 1 and "--log" in got["stderr"], got
+    report = got["report"]
+    assert report["status"] == 2 and report["stderr"].count("\n") == 1, report
+    assert "--out" in report["stderr"] and "Traceback" not in report["stderr"], report
 
 
 def test_a_signal_stops_a_huge_generation_within_seconds(tmp_path):

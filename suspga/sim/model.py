@@ -90,11 +90,11 @@ def vehicle_spec(scen: Scenario) -> mujoco.MjSpec:
             objname=corner.joint,
         )
         if chosen.damper != "linear":
-            model_spec.add_sensor(
+            model_spec.add_sensor(  # the damper's own tendon: its segments only
                 name=corner.damper_sensor,
-                type=mujoco.mjtSensor.mjSENS_JOINTACTFRC,
-                objtype=mujoco.mjtObj.mjOBJ_JOINT,
-                objname=corner.joint,
+                type=mujoco.mjtSensor.mjSENS_TENDONACTFRC,
+                objtype=mujoco.mjtObj.mjOBJ_TENDON,
+                objname=corner.damper_tendon,
             )
         model_spec.add_sensor(
             name=corner.tyre_sensor,

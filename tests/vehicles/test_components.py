@@ -10,7 +10,9 @@ import dataclasses
 import mujoco
 import numpy as np
 import pytest
+import yaml
 
+import suspga
 from suspga import config
 from suspga.config.components import read_damper_table
 from suspga.errors import InputError
@@ -609,3 +611,67 @@ def test_tabulated_spring_force_is_its_table(axle):
         expected = 0.0 if compression <= 0 else float(np.interp(compression, x, f))
         expected += max(compression - 0.2, 0.0) * 4500 / 0.05
         assert along_extension == pytest.approx(expected, abs=1e-6)
+
+
+def _full_car_with_every_part() -> dict:
+    """The shipped full car with a table damper, both stops (one a table) and a lift-off
+    tyre at every corner, over a bump under the left wheels."""
+    data = yaml.safe_load((ROOT / "scenarios" / "full_car_iso.yaml").read_text())
+    damper = str(DATA / "damper_dyno.csv")
+    stop = str(DATA / "elastomer_stop.csv")
+    for corner in ("front_left", "front_right", "rear_left", "rear_right"):
+        data["vehicle"] |= {
+            f"{corner}_damper": {"kind": "table", "path": damper},
+            f"{corner}_bump_stop": {"clearance": 0.02, "table": stop},
+            f"{corner}_rebound_stop": {"clearance": 0.03, "stiffness": 200000.0},
+            f"{corner}_tire": {"lift_off": True},
+        }
+    data["road"] = {
+        "kind": "two_track",
+        "left": {"kind": "event", "length": 12.0,
+                 "events": [{"shape": "half_sine", "start": 2.0, "length": 0.5, "height": 0.07}]},
+        "right": "flat",
+    }  # fmt: skip
+    data["speed"] = 10.0
+    data["simulation"]["duration"] = 0.6  # past the bump
+    data["design"] = {k: v for k, v in data["design"].items() if not k.startswith("cs")}
+    for key in ("algorithm", "objectives", "constraints", "nsga2"):  # a GA run: short
+        data.pop(key)
+    return data
+
+
+@pytest.mark.parametrize(
+    "source", ["quarter_car_pothole.yaml", "half_car_dampers.yaml", "full car, every part"]
+)
+def test_every_logged_damper_force_is_its_law_on_the_logged_velocity(source, tmp_path):
+    """The log's damper force of every corner, what MuJoCo applied (read on the
+    damper's own tendon: on the joint it would add the stops, the spring and, where the
+    wheel hangs from the body, the tyre), equals the damper's law evaluated on the
+    logged suspension velocity."""
+    if source.endswith(".yaml"):
+        data = yaml.safe_load((ROOT / "scenarios" / source).read_text())
+        base = ROOT / "scenarios"
+    else:
+        data, base = _full_car_with_every_part(), ROOT
+    if source == "half_car_dampers.yaml":  # its ISO road works the dampers at once
+        data["simulation"]["duration"] = 1.2
+    if isinstance(data["speed"], list):
+        data["speed"], data["speed_combine"] = data["speed"][0], None
+        data = {k: v for k, v in data.items() if v is not None}
+    scen = suspga.load(data, base_dir=base)
+    log = tmp_path / "run.mcap"
+    result = suspga.optimize(scen, generations=1, population=4, log=log)
+    record = suspga.read_log(log)
+    best = record.responses["best"]
+    params = scen.parameters(result.best)
+    checked = 0
+    for corner, chosen in scen.kind.fitted():
+        fitted = Fitted(chosen, corner_values(corner, params))
+        p = corner.prefix
+        velocity = best[f"{p}susp_vel"]
+        if chosen.damper != "linear":
+            law = fitted.damper_force(velocity)
+            np.testing.assert_allclose(best[f"{p}damper_force"], law, rtol=1e-9, atol=1e-6)
+            assert np.max(np.abs(law)) > 100.0  # the damper worked
+            checked += 1
+    assert checked == len(scen.kind.fitted()) >= 1

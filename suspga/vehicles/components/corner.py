@@ -66,9 +66,15 @@ class Corner:
 
     @property
     def damper_sensor(self) -> str:
-        """The ``jointactfrc`` sensor the builder adds for a nonlinear damper: the sum
-        of its segments' forces on the joint (minus the damper force)."""
+        """The ``tendonactfrc`` sensor the builder adds for a nonlinear damper: the sum
+        of its segments' forces on its tendon (the joint's coordinate; minus the damper
+        force)."""
         return self.prefix + "damper_force"
+
+    @property
+    def damper_tendon(self) -> str:
+        """The fixed tendon (the joint, coefficient 1) a nonlinear damper acts through."""
+        return self.prefix + "damper"
 
     @property
     def tyre_sensor(self) -> str:

@@ -78,9 +78,17 @@ def add_to_spec(spec: Any, corner: Corner, chosen: CornerSpec, values: Mapping[s
     fitted = Fitted(chosen, corner_values(corner, values))
     curve = fitted.damper()
     if curve is not None:
+        # the segments act through a tendon of their own (the joint, coefficient 1: the
+        # same force and velocity), so that a sensor reads the damper's force alone; on
+        # the joint it would add the stops' and spring's actuators and, where the wheel
+        # hangs from the body, the tyre's force carried through the suspension
+        tendon = spec.add_tendon(name=corner.damper_tendon)
+        tendon.wrap_joint(corner.joint, 1.0)
         for i, (b0, b2, lo, hi) in enumerate(corner.joint_curve(curve).terms()):
             act = spec.add_actuator(
-                name=f"{names['damper']}{i}", target=corner.joint, trntype=mujoco.mjtTrn.mjTRN_JOINT
+                name=f"{names['damper']}{i}",
+                target=corner.damper_tendon,
+                trntype=mujoco.mjtTrn.mjTRN_TENDON,
             )
             act.gaintype = mujoco.mjtGain.mjGAIN_FIXED
             act.gainprm[0] = 0.0
