@@ -19,8 +19,8 @@ def sensor_fields(readout: Any, corners: Sequence[Corner]) -> dict[str, np.ndarr
     """The responses fields a kind's corners fill from the sensors the builder adds,
     (n, nstep) each, None where a corner has none (a linear one): the extension rate
     is ``sign`` times the joint's velocity, the damper force (+ = resisting
-    extension) minus ``sign`` times the joint's actuator force, the tyre's total
-    force its actuator's."""
+    extension) minus ``sign`` times the force on the damper's own tendon, the tyre's
+    total force its actuator's."""
     out: dict[str, np.ndarray | None] = {}
     has = readout.slices
     for c in corners:
