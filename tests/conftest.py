@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import copy
 import io
+import os
 import subprocess
+import tempfile
 import time
 from pathlib import Path
 
@@ -16,6 +18,11 @@ import yaml
 from suspga import config
 from suspga.config.scenario import Scenario
 from suspga.ride.objectives import objective
+
+# Hypothesis keeps its caches outside the checkout (the suite writes nothing there)
+os.environ.setdefault(
+    "HYPOTHESIS_STORAGE_DIRECTORY", str(Path(tempfile.gettempdir()) / "suspga-hypothesis")
+)
 
 ROOT = Path(__file__).resolve().parent.parent
 DATA = Path(__file__).resolve().parent / "data"
