@@ -2,7 +2,7 @@
 
 One builder makes the layout of every kind of run: the 3D replay (following the
 body), the optimiser's progress (GA: best, mean and spread per generation; NSGA-II:
-hypervolume and the best scalar objective per generation) and one plot per entry of
+the front's hypervolume and the simulations run, per generation) and one plot per entry of
 the vehicle kind's plot table (``Kind.plots``), with the harder and softer designs
 beside the optimum after a GA where the kind has them. Import it once in Foxglove
 (Layouts > Import from file), then open the log.
@@ -93,10 +93,12 @@ def _progress(algorithm: str) -> dict[str, dict]:
                 [(f"{front}.hypervolume", "hypervolume")],
                 f"{front}.generation",
             ),
-            "Plot!convergence": _plot(
-                "Best and mean single objective per generation",
-                [(f"{gen}.best", "best"), (f"{gen}.mean", "mean")],
-                f"{gen}.generation",
+            # no "best" single objective here: NSGA-II does not minimise it, and the
+            # population's lowest one rises when the front spreads
+            "Plot!cost": _plot(
+                "NSGA-II: designs simulated so far, per generation",
+                [(f"{front}.simulations", "simulations")],
+                f"{front}.generation",
             ),
         }
     return {
