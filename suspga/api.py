@@ -454,18 +454,25 @@ def _ga(
         metrics=study.metrics,
         failure=study.failure,
         generations=res.history[-1].generation,
-        evaluations=res.evaluations,
-        simulations=res.simulations,
-        rounds=res.rounds,
-        stop_reason=res.stop_reason,
+        **_counters(res),
         seed=seed,
         log=log_path,
-        wall_s=res.wall_s,
         history=res.history,
         scenario=scen,
         settings=params,
-        raw=res,
     )
+
+
+def _counters(res: GAResult | ParetoResult) -> dict:
+    """The Result fields any optimiser's own result gives alike."""
+    return {
+        "evaluations": res.evaluations,
+        "simulations": res.simulations,
+        "rounds": res.rounds,
+        "stop_reason": res.stop_reason,
+        "wall_s": res.wall_s,
+        "raw": res,
+    }
 
 
 def _pareto(
@@ -500,13 +507,9 @@ def _pareto(
         metrics=study.best["metrics"],
         failure=study.best["failure"],
         generations=res.history[-1].stats.generation,
-        evaluations=res.evaluations,
-        simulations=res.simulations,
-        rounds=res.rounds,
-        stop_reason=res.stop_reason,
+        **_counters(res),
         seed=spec.seed,
         log=log_path,
-        wall_s=res.wall_s,
         history=tuple(entry.stats for entry in res.history),
         front=study.front,
         hypervolume=res.hypervolume,
@@ -515,7 +518,6 @@ def _pareto(
         weighted_optimum=study.weighted,
         scenario=scen,
         settings=spec,
-        raw=res,
     )
 
 

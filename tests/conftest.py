@@ -5,6 +5,7 @@ from __future__ import annotations
 import copy
 import io
 import os
+import signal
 import subprocess
 import tempfile
 import time
@@ -318,6 +319,26 @@ def wait_for_generations(
             return done
         time.sleep(poll)
     raise AssertionError(f"the run did not log {n} generations in {timeout:g} s")
+
+
+def kill_when(proc: subprocess.Popen, ready, *, timeout: float = 120.0, poll: float = 0.01) -> None:
+    """SIGKILLs a running command as soon as ``ready()`` holds (the kill tests).
+
+    Raises:
+        AssertionError: the process ended first, or the timeout passed.
+    """
+    deadline = time.monotonic() + timeout
+    try:
+        while not ready():
+            assert proc.poll() is None, "the run ended before the kill"
+            assert time.monotonic() < deadline, "the run did not reach the kill point"
+            time.sleep(poll)
+        os.kill(proc.pid, signal.SIGKILL)
+        proc.wait(timeout=10)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == -signal.SIGKILL
 
 
 def run_cli(argv: list[str]) -> tuple[int, str, str]:

@@ -12,6 +12,7 @@ property-based test then mutates the shipped scenarios at random and holds
 from __future__ import annotations
 
 import copy
+import errno
 import io
 import math
 import os
@@ -844,22 +845,26 @@ if mode == "full":
     argv += ["--log", str(disk / "run.mcap"), "--seed", "3"]
 proc = subprocess.Popen(argv, cwd=disk, stderr=subprocess.PIPE, text=True)
 if mode == "full":
-    while proc.poll() is None:
+    def generations() -> int:
         try:
-            if len(read_log(disk / "run.mcap").generations) >= 3:
-                break
-        except Exception:
-            pass
+            return len(read_log(disk / "run.mcap").generations)
+        except Exception:  # the header or a chunk still being written
+            return 0
+
+    while proc.poll() is None and generations() < 3:
         time.sleep(0.01)
+    filled = None
     try:
         with open(disk / "fill", "wb") as handle:
             while True:
                 handle.write(b"\0" * 65536)
                 handle.flush()
-    except OSError:
-        pass
+    except OSError as exc:
+        filled = exc.errno  # ENOSPC: the disk is full
 _, err = proc.communicate(timeout=300)
 result = {"status": proc.returncode, "stderr": err}
+if mode == "full":
+    result["filled"] = filled
 if mode == "full":
     (Path(sys.argv[4]) / "cut.mcap").write_bytes((disk / "run.mcap").read_bytes())
 else:  # a report into the read-only folder, from a log elsewhere
@@ -899,6 +904,7 @@ def test_a_full_disk_is_one_line_and_the_log_resumes(tmp_path):
     scen = tmp_path / "run.yaml"
     scen.write_text(yaml.safe_dump(data))
     got = _in_namespace(tmp_path, str(scen), "full", str(tmp_path))
+    assert got["filled"] == errno.ENOSPC, got  # the disk really filled during the run
     assert got["status"] == 2, got
     assert got["stderr"].count("\n") == 1 and "Traceback" not in got["stderr"], got
     assert "--resume" in got["stderr"], got

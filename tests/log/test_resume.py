@@ -4,8 +4,6 @@ with the uninterrupted run bit for bit."""
 from __future__ import annotations
 
 import json
-import os
-import signal
 import subprocess
 import sys
 from pathlib import Path
@@ -14,7 +12,7 @@ import numpy as np
 import yaml
 
 from suspga.log.reader import read_log
-from tests.conftest import DATA, ROOT, wait_for_generations
+from tests.conftest import DATA, ROOT, kill_when, logged_generations
 
 
 def _scenario(tmp_path: Path) -> Path:
@@ -83,14 +81,7 @@ def test_kill_and_resume_gives_the_uninterrupted_run_bit_for_bit(tmp_path):
         ],
         cwd=ROOT,
     )
-    try:
-        wait_for_generations(cut, proc, kill_at)
-        os.kill(proc.pid, signal.SIGKILL)
-        proc.wait(timeout=10)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-    assert proc.returncode == -signal.SIGKILL
+    kill_when(proc, lambda: logged_generations(cut) >= kill_at)
     reached = len(read_log(cut).generations)
     assert reached >= kill_at
 

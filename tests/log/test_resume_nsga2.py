@@ -5,18 +5,15 @@ bit for bit: the front, the hypervolume trace, the weighted optimum and the coun
 from __future__ import annotations
 
 import json
-import os
-import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
 import yaml
 
 from suspga.log.reader import read_log
-from tests.conftest import ROOT, run_cli, wait_for_generations
+from tests.conftest import ROOT, kill_when, run_cli, wait_for_generations
 
 GENERATIONS = 4
 
@@ -52,21 +49,6 @@ def _polishing(path: Path) -> bool:
     return any(g["generation"] == GENERATIONS for g in record.generations)
 
 
-def _kill_when(proc: subprocess.Popen, ready, timeout: float = 120.0, poll: float = 0.01) -> None:
-    deadline = time.monotonic() + timeout
-    try:
-        while not ready():
-            assert proc.poll() is None, "the run ended before the kill"
-            assert time.monotonic() < deadline, "the run did not reach the kill point"
-            time.sleep(poll)
-        os.kill(proc.pid, signal.SIGKILL)
-        proc.wait(timeout=10)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-    assert proc.returncode == -signal.SIGKILL
-
-
 @pytest.mark.parametrize("name", ["half_car_iso.yaml", "full_car_iso.yaml"])
 def test_nsga2_kill_and_resume_gives_the_uninterrupted_run_bit_for_bit(tmp_path, name):
     scen = _scenario(tmp_path, name)
@@ -89,9 +71,9 @@ def test_nsga2_kill_and_resume_gives_the_uninterrupted_run_bit_for_bit(tmp_path,
             cwd=ROOT,
         )
         if wait is None:
-            _kill_when(proc, lambda cut=cut: _polishing(cut), poll=0.002)
+            kill_when(proc, lambda cut=cut: _polishing(cut), poll=0.002)
         else:
-            _kill_when(proc, lambda cut=cut, wait=wait, proc=proc: wait(cut, proc) > 0)
+            kill_when(proc, lambda cut=cut, wait=wait, proc=proc: wait(cut, proc) > 0)
         record = read_log(cut)
         assert record.final_front is None, label  # killed before the end
         status, stdout, stderr = run_cli(["optimize", "--resume", str(cut), "--json", "--quiet"])
