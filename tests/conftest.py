@@ -381,11 +381,27 @@ def assert_layout_fits(log: Path, layout_file: Path, extra: list[str] = ()) -> d
     assert run_cli(["layout", "--out", str(layout_file), *extra])[0] == 0
     layout = json.loads(layout_file.read_text())
     record = read_log(log)
-    fields = {
-        "/suspga/generation": set(record.generations[0]),
-        "/suspga/pareto/front": set(record.fronts[0]) if record.fronts else set(),
-        **{f"/suspga/response/{k}": set(v) for k, v in record.responses.items()},
+    messages = {
+        "/suspga/generation": record.generations[0],
+        "/suspga/pareto/front": record.fronts[0] if record.fronts else {},
+        **{f"/suspga/response/{k}": v for k, v in record.responses.items()},
     }
+
+    def resolves(message: dict, field: str) -> bool:
+        """A message path's field (``a.b``, ``points[:].objectives.x``) is in the
+        message: a ``[:]`` slice looks in the array's first item."""
+        value = message
+        for part in field.split("."):
+            name, sliced = part.removesuffix("[:]"), part.endswith("[:]")
+            if not isinstance(value, dict) or name not in value:
+                return False
+            value = value[name]
+            if sliced:
+                if not value:
+                    return False
+                value = value[0]
+        return True
+
     paths = []
     for panel_id, panel in layout["configById"].items():
         for item in panel.get("paths", []):
@@ -398,6 +414,16 @@ def assert_layout_fits(log: Path, layout_file: Path, extra: list[str] = ()) -> d
     for p in paths:
         topic, _, field = p.partition(".")
         assert topic in record.counts, p
-        assert field in fields[topic], p
+        assert resolves(messages[topic], field), p
     assert layout["configById"]["3D!replay"]["followTf"] == "body"
     return layout
+
+
+def replay_factor(static) -> int:
+    """The vertical exaggeration a replay is drawn with, as its ``/scene/static`` scene
+    says it above the body (``vertical motion xN``; no label: 1)."""
+    for entity in static.entities:
+        for text in entity.texts:
+            if text.text.startswith("vertical motion x"):
+                return int(text.text.removeprefix("vertical motion x"))
+    return 1

@@ -70,6 +70,8 @@
     <jointpos name="wheel_pos" joint="wheel_hop"/>
     <jointpos name="susp_travel" joint="suspension"/>
     <jointvel name="wheel_vel" joint="wheel_hop"/>
+    <!-- the tyre's force on the wheel, N: the dynamic tyre load, whatever bodies ride above -->
+    <actuatorfrc name="tire_force" actuator="tire"/>
   </sensor>
 
   <keyframe>

@@ -83,6 +83,8 @@
     <jointpos name="wheel_pos" joint="wheel_hop"/>
     <jointpos name="susp_travel" joint="suspension"/>
     <jointvel name="wheel_vel" joint="wheel_hop"/>
+    <!-- the tyre's force on the wheel, N: the dynamic tyre load, whatever bodies ride above -->
+    <actuatorfrc name="tire_force" actuator="tire"/>
     <framepos name="seat_pos" objtype="site" objname="seat_imu"/>
     <framelinvel name="seat_vel" objtype="site" objname="seat_imu"/>
     <jointpos name="seat_travel" joint="cushion"/>

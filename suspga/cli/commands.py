@@ -610,12 +610,14 @@ def cmd_inspect(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
 
 def cmd_layout(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
     _check_output(args.out, "--out")
-    kind, algorithm, genes = KINDS["quarter_car"], "ga", {}
+    kind, algorithm, genes, objectives = KINDS["quarter_car"], "ga", {}, []
     if args.for_log is not None:
         record = read_log(args.for_log)
         kind, algorithm = record.kind, ("nsga2" if record.fronts else "ga")
         genes = record.response_genes
-    text = json.dumps(foxglove_layout.build_layout(kind, algorithm, genes), indent=1) + "\n"
+        objectives = record.fronts[-1]["objectives"] if record.fronts else []
+    layout = foxglove_layout.build_layout(kind, algorithm, genes, objectives)
+    text = json.dumps(layout, indent=1) + "\n"
     tmp = args.out.with_name(f".{args.out.name}.tmp")
     tmp.write_text(text)
     os.replace(tmp, args.out)

@@ -5,6 +5,14 @@ The kind says what moves where (boxes, wheels, springs, in the world frame); thi
 module only draws: the road as a line, wheels as cylinders, bodies as boxes locked
 to their frames, springs as zig-zag lines.
 
+Vertical motion is drawn exaggerated when it is small (:func:`exaggeration`: mm of
+motion over a smooth road would look still): every height is scaled about its rest
+value by one factor, the road's with it, so that the wheel stays on the road, and the
+scene says the factor above the body.
+
+A wheel off the road is drawn red (a shell around it and the gap on both its faces);
+a spring whose stop is engaged turns red.
+
 The scene is complete at every instant, also after a seek (when the viewer replays
 only the latest message of each topic before the new time): everything that does not
 change shape (the road, the wheels, the bodies, locked to their frames) is one message
@@ -15,6 +23,7 @@ it, to ``/tf``. Every transform and entity carries its log time.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping
 
 import numpy as np
@@ -27,6 +36,8 @@ NS = 1_000_000_000
 REPLAY_RATE_HZ = 50.0  # 3D replay frames
 _IDENTITY = fm.Quaternion(x=0.0, y=0.0, z=0.0, w=1.0)
 _ORIGIN = fm.Pose(position=fm.Vector3(x=0.0, y=0.0, z=0.0), orientation=_IDENTITY)
+_AXLE = fm.Quaternion(x=0.7071068, y=0.0, z=0.0, w=0.7071068)  # a cylinder's axis along y
+WHEEL_WIDTH_M = 0.2
 
 
 STATIC, MOVING, TF = "/scene/static", "/scene", "/tf"  # the replay's topics
@@ -52,11 +63,18 @@ def frames(rig: Rig, road: RoadInput, start_ns: int, tracks: Mapping[str, RoadIn
     lines = {0.0: road}
     if rig.tracks and tracks:
         lines = {y: tracks[name] for name, y in rig.tracks.items()}
+    factor = exaggeration(rig, lines.values())
+    rig = held(scaled(rig, factor), max(1, round(EVENT_HOLD_S / road.timestep_s)))
+    lines = {y: _scaled_road(r, factor) for y, r in lines.items()}
+    # the road from behind the rearmost wheel (on the flat approach at the start)
+    start = min(float(x[0]) for _, x, _ in rig.wheels) - APPROACH_M
     static = [
-        *(_road_entity(r, stamp, y, len(lines) > 1) for y, r in lines.items()),
+        *(_road_entity(r, stamp, y, len(lines) > 1, start) for y, r in lines.items()),
         *(_wheel_entity(name, stamp) for name, _, _ in rig.wheels),
         *(_box_entity(b, stamp) for b in rig.boxes),
     ]
+    if factor > 1:
+        static.append(_label_entity(rig.boxes[0], f"vertical motion x{factor}", stamp))
     yield STATIC, start_ns, fm.SceneUpdate(entities=static)
     step = max(1, round(1.0 / (REPLAY_RATE_HZ * road.timestep_s)))
     lead = rig.boxes[0]
@@ -90,11 +108,83 @@ def frames(rig: Rig, road: RoadInput, start_ns: int, tracks: Mapping[str, RoadIn
             _contact_entity(
                 name, float(x[k]), float(z[k]), rig.airborne[name][k],
                 *_nearest(lines, rig.wheel_y.get(name, 0.0)), stamp,
+                wheel_y=rig.wheel_y.get(name, 0.0),
             )
             for name, x, z in rig.wheels
             if name in rig.airborne
         ]  # fmt: skip
         yield MOVING, t_ns, fm.SceneUpdate(entities=coils)
+
+
+ROAD_POINTS = 1000  # at most, per road line
+APPROACH_M = 1.0  # the road drawn behind the rearmost wheel at t = 0, m
+MOTION_DRAWN_M = 0.05  # the largest vertical motion drawn, once exaggerated, m
+FACTORS = (1, 2, 5, 10, 20, 50, 100)
+
+
+def exaggeration(rig: Rig, roads) -> int:
+    """The factor vertical motion is drawn with: the largest of :data:`FACTORS` that
+    draws the largest motion (a body's or a wheel's from rest, a road's elevation) at
+    most :data:`MOTION_DRAWN_M` tall; 1 when it is already that large."""
+    moves = [np.abs(b.z - b.z[0]) for b in rig.boxes]
+    moves += [np.abs(z - z[0]) for _, _, z in rig.wheels]
+    moves += [np.abs(r.elevation_m) for r in roads]
+    largest = max((float(np.max(m)) for m in moves if m.size), default=0.0)
+    if not np.isfinite(largest) or largest <= 0.0:
+        return 1
+    return max(k for k in FACTORS if k == 1 or k * largest <= MOTION_DRAWN_M)
+
+
+def scaled(rig: Rig, factor: float) -> Rig:
+    """The rig with every height scaled about its rest value (t = 0) and every angle
+    by ``factor``; horizontal positions as they are."""
+    if factor == 1:
+        return rig
+
+    def about_rest(z: np.ndarray) -> np.ndarray:
+        return z[0] + factor * (z - z[0])
+
+    boxes = tuple(
+        dataclasses.replace(
+            b, z=about_rest(b.z), pitch=factor * b.pitch,
+            roll=None if b.roll is None else factor * b.roll,
+        )
+        for b in rig.boxes
+    )  # fmt: skip
+    wheels = tuple((name, x, about_rest(z)) for name, x, z in rig.wheels)
+    springs = tuple(
+        dataclasses.replace(s, low=about_rest(s.low), high=about_rest(s.high)) for s in rig.springs
+    )
+    return dataclasses.replace(rig, boxes=boxes, wheels=wheels, springs=springs)
+
+
+EVENT_HOLD_S = 0.25  # a lift-off or a stop engaged stays drawn this long, s
+
+
+def _recent(flags: np.ndarray, samples: int) -> np.ndarray:
+    """Whether ``flags`` held at any of the last ``samples`` samples, (nstep,)."""
+    count = np.cumsum(np.concatenate([[0], flags.astype(int)]))
+    start = np.maximum(np.arange(flags.size) + 1 - samples, 0)
+    return count[1:] - count[start] > 0
+
+
+def held(rig: Rig, samples: int) -> Rig:
+    """The rig with each lift-off and stop engagement drawn for at least ``samples``
+    samples: an event shorter than a replay frame (a wheel off the road for 20 ms)
+    is then in a frame, and on screen long enough to be seen at full speed."""
+    airborne = {name: _recent(np.asarray(a), samples) for name, a in rig.airborne.items()}
+    springs = tuple(
+        s if s.engaged is None else dataclasses.replace(s, engaged=_recent(s.engaged, samples))
+        for s in rig.springs
+    )
+    return dataclasses.replace(rig, airborne=airborne, springs=springs)
+
+
+def _scaled_road(road: RoadInput, factor: float) -> RoadInput:
+    """The road with its elevation (from the start's, 0) scaled by ``factor``."""
+    if factor == 1:
+        return road
+    return dataclasses.replace(road, elevation_m=factor * road.elevation_m)
 
 
 SPRING_RGB = (0.85, 0.6, 0.2)
@@ -116,15 +206,63 @@ def _contact_entity(
     y: float,
     road: RoadInput,
     stamp: fm.Timestamp,
+    *,
+    wheel_y: float = 0.0,
 ) -> fm.SceneEntity:
     """Under a wheel (on the road line at ``y``): its contact patch on the road (dark),
-    or, when the tyre is off the road, a red line across the gap up to the wheel."""
+    or, when the tyre is off the road, the wheel in a red shell and a red line across
+    the gap on each of its faces (the wheel hides one under its centre)."""
     ground = float(np.interp(x, road.distance_m, road.elevation_m))
-    if airborne:
-        points = [fm.Point3(x=x, y=y, z=ground), fm.Point3(x=x, y=y, z=z - WHEEL_RADIUS_M)]
-        return _line_entity(f"contact_{wheel}", points, AIR_RGB, 0.05, stamp)
-    points = [fm.Point3(x=x - 0.1, y=y, z=ground), fm.Point3(x=x + 0.1, y=y, z=ground)]
-    return _line_entity(f"contact_{wheel}", points, (0.1, 0.1, 0.1), 0.05, stamp)
+    if not airborne:
+        points = [fm.Point3(x=x - 0.1, y=y, z=ground), fm.Point3(x=x + 0.1, y=y, z=ground)]
+        return _line_entity(f"contact_{wheel}", points, (0.1, 0.1, 0.1), 0.05, stamp)
+    colour = fm.Color(r=AIR_RGB[0], g=AIR_RGB[1], b=AIR_RGB[2], a=1.0)
+    gaps = [
+        fm.LinePrimitive(
+            type=fm.LinePrimitiveLineType.LineStrip,
+            pose=_ORIGIN,
+            thickness=0.05,
+            scale_invariant=False,
+            points=[fm.Point3(x=x, y=face, z=ground), fm.Point3(x=x, y=face, z=z - WHEEL_RADIUS_M)],
+            color=colour,
+        )
+        for face in (wheel_y - WHEEL_WIDTH_M, wheel_y + WHEEL_WIDTH_M)
+    ]
+    shell = fm.CylinderPrimitive(
+        pose=fm.Pose(position=fm.Vector3(x=x, y=wheel_y, z=z), orientation=_AXLE),
+        size=fm.Vector3(
+            x=2 * WHEEL_RADIUS_M + 0.04, y=2 * WHEEL_RADIUS_M + 0.04, z=WHEEL_WIDTH_M + 0.04
+        ),
+        bottom_scale=1.0,
+        top_scale=1.0,
+        color=fm.Color(r=AIR_RGB[0], g=AIR_RGB[1], b=AIR_RGB[2], a=0.7),
+    )
+    return fm.SceneEntity(
+        timestamp=stamp, frame_id="world", id=f"contact_{wheel}", lines=gaps, cylinders=[shell]
+    )
+
+
+def _label_entity(box: Box, text: str, stamp: fm.Timestamp) -> fm.SceneEntity:
+    """A label above a body (locked to its frame), facing the camera."""
+    return fm.SceneEntity(
+        timestamp=stamp,
+        frame_id=box.frame,
+        id=f"{box.frame}_label",
+        frame_locked=True,
+        texts=[
+            fm.TextPrimitive(
+                pose=fm.Pose(
+                    position=fm.Vector3(x=0.0, y=0.0, z=box.bottom + box.size[2] + 0.35),
+                    orientation=_IDENTITY,
+                ),
+                billboard=True,
+                font_size=16.0,
+                scale_invariant=True,
+                color=fm.Color(r=1.0, g=1.0, b=1.0, a=1.0),
+                text=text,
+            )
+        ],
+    )
 
 
 def _stamp(t_ns: int) -> fm.Timestamp:
@@ -181,12 +319,20 @@ def _line_entity(
 
 
 def _road_entity(
-    road: RoadInput, stamp: fm.Timestamp, y: float = 0.0, named_by_y: bool = False
+    road: RoadInput,
+    stamp: fm.Timestamp,
+    y: float = 0.0,
+    named_by_y: bool = False,
+    start_m: float | None = None,
 ) -> fm.SceneEntity:
     """The road surface under a wheel path at lateral position ``y`` (at most about
-    4,000 points); ``named_by_y``: one of several lines, ``road_left``/``road_right``."""
-    x = road.distance_m[:: max(1, len(road.distance_m) // 4000)]
+    4,000 points); ``named_by_y``: one of several lines, ``road_left``/``road_right``;
+    ``start_m``: drawn from there (m along the road), flat at the start's elevation
+    before the road input begins (the approach a rear wheel stands on)."""
+    x = road.distance_m[:: max(1, len(road.distance_m) // ROAD_POINTS)]
     z = np.interp(x, road.distance_m, road.elevation_m)
+    if start_m is not None and start_m < x[0]:
+        x, z = np.concatenate([[start_m], x]), np.concatenate([[road.elevation_m[0]], z])
     points = [fm.Point3(x=float(a), y=y, z=float(b)) for a, b in zip(x, z, strict=True)]
     name = ("road_left" if y > 0 else "road_right") if named_by_y else "road"
     return _line_entity(name, points, (0.3, 0.3, 0.3), 0.05, stamp)
@@ -202,9 +348,9 @@ def _wheel_entity(frame: str, stamp: fm.Timestamp) -> fm.SceneEntity:
             fm.CylinderPrimitive(
                 pose=fm.Pose(
                     position=fm.Vector3(x=0.0, y=0.0, z=0.0),
-                    orientation=fm.Quaternion(x=0.7071068, y=0.0, z=0.0, w=0.7071068),
+                    orientation=_AXLE,
                 ),
-                size=fm.Vector3(x=2 * WHEEL_RADIUS_M, y=2 * WHEEL_RADIUS_M, z=0.2),
+                size=fm.Vector3(x=2 * WHEEL_RADIUS_M, y=2 * WHEEL_RADIUS_M, z=WHEEL_WIDTH_M),
                 bottom_scale=1.0,
                 top_scale=1.0,
                 color=fm.Color(r=0.1, g=0.1, b=0.1, a=1.0),

@@ -94,6 +94,10 @@ SCHEMAS["suspga.Front"] = {
         "generation": {"type": "integer"},
         "objectives": {"type": "array", "items": {"type": "string"}},
         "hypervolume": _NUMBER,
+        "hypervolume_percent": {
+            **_NUMBER,
+            "description": "the hypervolume as % of the box from the origin to the reference",
+        },
         "reference": {"type": "array", "items": _NUMBER},
         "evaluations": {"type": "integer"},
         "simulations": {"type": "integer"},

@@ -363,7 +363,10 @@ class RunLog:
         """Logs the final front, its reference point and the weighted-sum optimum."""
         last = result.history[-1]
         message = self._front_message(
-            FrontStats(last.stats, result.genes, result.objectives, result.hypervolume), objectives
+            FrontStats(
+                last.stats, result.genes, result.objectives, result.hypervolume, result.reference
+            ),
+            objectives,
         )
         message["reference"] = [float(v) for v in result.reference]
         if weighted:
@@ -381,6 +384,7 @@ class RunLog:
             "generation": entry.stats.generation,
             "objectives": list(objectives),
             "hypervolume": entry.hypervolume,
+            **_present({"hypervolume_percent": hypervolume_percent(entry)}),
             "evaluations": entry.stats.evaluations,
             "simulations": entry.stats.simulations,
             "elapsed_s": entry.stats.elapsed_s,
@@ -461,6 +465,16 @@ class RunLog:
         self._writer.attach(
             log_time=log_time, create_time=log_time, name=name, media_type=media, data=data
         )
+
+
+def hypervolume_percent(entry: FrontStats) -> float | None:
+    """The front's hypervolume as a percentage of the box from the origin to the
+    reference point (objectives are non-negative metrics): a number the viewer's axes
+    read, where the raw product of units is often below 0.001. None without a
+    reference."""
+    if entry.reference is None or not (np.asarray(entry.reference) > 0).all():
+        return None
+    return 100.0 * entry.hypervolume / float(np.prod(entry.reference))
 
 
 def _present(message: Mapping) -> dict:

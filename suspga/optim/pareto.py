@@ -82,12 +82,14 @@ class FrontStats:
         genes: (m, d) the front's genes.
         objectives: (m, k) their objectives.
         hypervolume: of the front, to the run's reference point.
+        reference: (k,) that reference point, when known.
     """
 
     stats: GenerationStats
     genes: np.ndarray
     objectives: np.ndarray
     hypervolume: float
+    reference: np.ndarray | None = None
 
 
 @dataclass(frozen=True)
@@ -204,7 +206,9 @@ def run_nsga2(
         order = front[np.argsort(pop_f[front, 0], kind="stable")]
         if generation < replayed:
             stats = resume[generation]
-        entry = FrontStats(stats, pop_x[order], pop_f[order], hypervolume(pop_f[order], reference))
+        entry = FrontStats(
+            stats, pop_x[order], pop_f[order], hypervolume(pop_f[order], reference), reference
+        )
         history.append(entry)
         if generation < replayed:
             continue

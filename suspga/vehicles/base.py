@@ -264,6 +264,7 @@ class Plot:
         road: also draw the road elevation (a displacement plot).
         x: the signal on the horizontal axis (a damper's velocity, for its dyno
             curve); None: time.
+        group: the tab of the layout it is shown in (``Ride``, a corner's name).
     """
 
     key: str
@@ -272,6 +273,7 @@ class Plot:
     compared: bool = False
     road: bool = False
     x: str | None = None
+    group: str = "Ride"
 
 
 @dataclass(frozen=True)

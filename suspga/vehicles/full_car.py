@@ -544,18 +544,20 @@ SIGNALS = (
              f"{c.replace('_', ' ')} tyre force change") for c in CORNER_NAMES),
 )  # fmt: skip
 PLOTS = (
-    Plot("heave", "Heave of the CG (m)", ("heave",), road=True),
-    Plot("attitude", "Pitch (nose down) and roll (left up) (rad)", ("pitch", "roll")),
+    Plot("heave", "Heave of the CG (m)", ("heave",), road=True, group="Body"),
+    Plot("attitude", "Pitch (nose down) and roll (left up) (rad)", ("pitch", "roll"),
+         group="Body"),
     Plot("acceleration", "Seat and CG vertical acceleration (m/s^2)", ("seat_acc", "heave_acc")),
     Plot("angular_acceleration", "Pitch and roll acceleration (rad/s^2)",
          ("pitch_acc", "roll_acc")),
-    Plot("travel", "Suspension travel per corner (m)", tuple(f"{c}_travel" for c in CORNER_NAMES)),
+    Plot("travel", "Suspension travel per corner (m)", tuple(f"{c}_travel" for c in CORNER_NAMES),
+         group="Corners"),
     Plot("tire_force", "Tyre force change per corner (N)",
-         tuple(f"{c}_tire_force" for c in CORNER_NAMES)),
+         tuple(f"{c}_tire_force" for c in CORNER_NAMES), group="Corners"),
 )  # fmt: skip
 
 BODY_HEIGHT_M = 0.35
-BODY_BOTTOM_M = 0.35  # the body's underside above the CG, as drawn
+BODY_BOTTOM_M = 0.65  # the body's underside above the CG, as drawn: clear of the wheels
 
 
 def rig(
@@ -576,7 +578,7 @@ def rig(
         # the spring's top: the body's underside above the wheel
         top = body_z + BODY_BOTTOM_M * np.cos(pitch) * np.cos(roll) - cx * np.sin(pitch)
         top = top + cy * np.sin(roll)
-        springs.append(Spring(x, z_wheel, top, y=cy))
+        springs.append(Spring(x, z_wheel + WHEEL_RADIUS_M, top, y=cy))  # above the wheel
     width = max(float(params["tf"]), float(params["tr"])) + 0.1
     body = Box(
         "body",

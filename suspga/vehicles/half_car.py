@@ -433,15 +433,18 @@ PLOTS = (
     Plot("heave", "Heave of the CG (m)", ("heave",), road=True),
     Plot("pitch", "Pitch, nose down (rad)", ("pitch",)),
     Plot("acceleration", "Seat and CG vertical acceleration (m/s^2)", ("seat_acc", "heave_acc")),
-    Plot("travel", "Suspension travel, front and rear (m)", ("front_travel", "rear_travel")),
+    Plot(
+        "travel", "Suspension travel, front and rear (m)", ("front_travel", "rear_travel"),
+        group="Axles",
+    ),
     Plot(
         "tire_force", "Tyre force change, front and rear (N)",
-        ("front_tire_force", "rear_tire_force"),
+        ("front_tire_force", "rear_tire_force"), group="Axles",
     ),
 )  # fmt: skip
 
 BODY_HEIGHT_M = 0.35
-BODY_BOTTOM_M = 0.35  # the body's underside above the CG, as drawn
+BODY_BOTTOM_M = 0.65  # the body's underside above the CG, as drawn: clear of the wheels
 
 
 def rig(
@@ -460,7 +463,7 @@ def rig(
         wheels.append((name, x_m + offset, z_wheel))
         # the spring's top: the body's underside above the axle (pitch > 0: nose down)
         top = body_z + BODY_BOTTOM_M * np.cos(pitch) - arm * np.sin(pitch)
-        springs.append(Spring(x_m + offset, z_wheel, top))
+        springs.append(Spring(x_m + offset, z_wheel + WHEEL_RADIUS_M, top))  # above the wheel
     body = Box("body", (a + b + 1.4, 0.8, BODY_HEIGHT_M), BODY_BOTTOM_M, x_m - a, body_z, pitch)
     return Rig(boxes=(body,), wheels=tuple(wheels), springs=tuple(springs))
 

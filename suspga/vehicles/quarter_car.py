@@ -115,7 +115,7 @@ class QuarterCarResponses(BatchRows):
 
 def extract(r: Readout) -> QuarterCarResponses:
     """Responses from the MJCF's sensors (``body_pos``, ``body_vel``, ``wheel_pos``,
-    ``susp_travel``, ``wheel_vel``)."""
+    ``susp_travel``, ``wheel_vel``, ``tire_force``)."""
     body_accel = r.rate("body_vel", 2)
     return QuarterCarResponses(
         time_s=r.time_s,
@@ -124,19 +124,18 @@ def extract(r: Readout) -> QuarterCarResponses:
         wheel_disp_m=r.change("wheel_pos"),
         body_accel_mps2=body_accel,
         susp_travel_m=r.change("susp_travel"),
-        tire_force_n=dynamic_tire_force(r, body_accel),
+        tire_force_n=dynamic_tire_force(r),
         static_tire_force_n=r.static_force_n[:, 0],
         failure=r.failure,
         **sensor_fields(r, CORNERS),
     )
 
 
-def dynamic_tire_force(r: Readout, body_accel_mps2: np.ndarray) -> np.ndarray:
-    """The tyre's force beyond its static load, (n, nstep) in N, by Newton for the whole
-    car: the change of its momentum over each step, body and wheel (``ms``, ``mus``)
-    each at the acceleration its velocity sensor's change gives (``Readout.rate``,
-    centred as the body's acceleration is), the same impulse the integrator applied."""
-    return r.column("ms") * body_accel_mps2 + r.column("mus") * r.rate("wheel_vel")
+def dynamic_tire_force(r: Readout) -> np.ndarray:
+    """The tyre's force beyond its static load, (n, nstep) in N: what the tyre actuator
+    applies at each sample (sensor ``tire_force``) less its static load, so that every
+    body a user adds above the wheel (an engine on mounts, a seat) is carried."""
+    return r.value("tire_force") - r.static_force_n[:, :1]
 
 
 def corner_responses(r: QuarterCarResponses) -> tuple[np.ndarray, ...]:
@@ -287,8 +286,8 @@ SIGNALS = (
 PLOTS = (
     Plot("fig8_10_displacement", "Body displacement z1 (m)", ("z1",), compared=True, road=True),
     Plot("fig9_11_acceleration", "Body acceleration (m/s^2)", ("z1_acc",), compared=True),
-    Plot("travel", "Suspension travel z1 - z2 (m)", ("travel",)),
-    Plot("tire_force", "Tyre force change (N)", ("tire_force",)),
+    Plot("travel", "Suspension travel z1 - z2 (m)", ("travel",), group="Wheel"),
+    Plot("tire_force", "Tyre force change (N)", ("tire_force",), group="Wheel"),
 )
 # the report's "harder" design (Figs. 8-9); its "softer" one is misprinted (the same
 # numbers), so the softer design mirrors the harder one about the optimum
@@ -324,7 +323,7 @@ KIND = Kind(
         "actuator": ("tire",),
         "body": ("sprung", "unsprung"),
     },
-    sensors=("body_pos", "body_vel", "wheel_pos", "susp_travel", "wheel_vel"),
+    sensors=("body_pos", "body_vel", "wheel_pos", "susp_travel", "wheel_vel", "tire_force"),
     metrics=METRICS,
     extract=extract,
     ride_metrics=ride_metrics,

@@ -103,8 +103,7 @@ def extract(r: Readout) -> SeatCarResponses:
         seat_accel_mps2=seat_accel,
         susp_travel_m=r.change("susp_travel"),
         seat_travel_m=r.change("seat_travel"),
-        # the quarter car's momentum, and the seat's
-        tire_force_n=qc.dynamic_tire_force(r, body_accel) + r.column("m_seat") * seat_accel,
+        tire_force_n=qc.dynamic_tire_force(r),
         static_tire_force_n=r.static_force_n[:, 0],
         failure=r.failure,
     )
@@ -200,8 +199,13 @@ SIGNALS = (
 PLOTS = (
     Plot("fig8_10_displacement", "Body displacement z1 (m)", ("z1",), compared=True, road=True),
     Plot("seat_acceleration", "Seat and body acceleration (m/s^2)", ("seat_acc", "z1_acc")),
-    Plot("travel", "Suspension travel and cushion deflection (m)", ("travel", "seat_travel")),
-    Plot("tire_force", "Tyre force change (N)", ("tire_force",)),
+    Plot(
+        "travel",
+        "Suspension travel and cushion deflection (m)",
+        ("travel", "seat_travel"),
+        group="Wheel",
+    ),
+    Plot("tire_force", "Tyre force change (N)", ("tire_force",), group="Wheel"),
 )
 
 SEAT_HEIGHT_M = 0.45  # the seat above the body's centre, as drawn

@@ -142,8 +142,14 @@ def test_layout_paths_exist_in_a_real_log(logged, tmp_path):
         layout["configById"]
     )
     labels = [p["label"] for p in again["configById"]["Plot!fig8_10_displacement"]["paths"]]
-    genes = read_log(path).response_genes["softer"]
-    assert f"body displacement z1, softer (ks {genes['ks']:,.0f}, cs {genes['cs']:,.0f})" in labels
+    genes = read_log(path).response_genes
+    assert labels[1] == "best design"  # the plot's title names the signal
+    # each comparison design named by the genes it does not share with the best
+    differ = {k: v for k, v in genes["softer"].items() if genes["best"][k] != v}
+    assert (
+        differ
+        and "softer (" + ", ".join(f"{k} {v:,.0f}" for k, v in differ.items()) + ")" in labels
+    )
 
 
 def test_report_figures_and_summary_from_the_log_alone(logged, tmp_path):

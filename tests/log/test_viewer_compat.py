@@ -196,5 +196,8 @@ def test_every_layout_panel_has_a_title_the_viewer_shows(logs, name, tmp_path):
     assert status == 0, err
     layout = json.loads(out.read_text())
     for panel_id, config in layout["configById"].items():
+        if panel_id.startswith("Tab!"):  # a tab strip, each tab titled
+            assert all(tab["title"] for tab in config["tabs"]), panel_id
+            continue
         assert config.get("foxglovePanelTitle"), panel_id
         assert "title" not in config, panel_id

@@ -28,6 +28,7 @@ from tests.conftest import (
     assert_png,
     linearised_frequencies_hz,
     optimize_and_report,
+    replay_factor,
     worst_against_exact,
 )
 
@@ -275,14 +276,15 @@ def test_nsga2_full_car_run_is_logged_replayed_and_reported(tmp_path):
     frames = [m for _, ch, _, m in messages if ch.topic == "/tf"]
     static = next(m for _, ch, _, m in messages if ch.topic == "/scene/static")
     assert {"road_left", "road_right"} <= {e.id for e in static.entities}
+    factor = replay_factor(static)
     run = read_log(log)
     best = next(iter(run.responses.values()))
     p = config.from_mapping(data).parameters()
     for k in (0, 40, 80):
         tf = {t.child_frame_id: t for t in frames[k].transforms}
         assert {"body", *(f"{c}_wheel" for c in CORNER_NAMES)} <= set(tf)
-        roll = np.interp(k / 50.0, best["t"], best["roll"])
-        pitch = np.interp(k / 50.0, best["t"], best["pitch"])
+        roll = factor * np.interp(k / 50.0, best["t"], best["roll"])
+        pitch = factor * np.interp(k / 50.0, best["t"], best["pitch"])
         q = tf["body"].rotation
         assert 2 * np.arcsin(q.x / np.cos(pitch / 2)) == pytest.approx(roll, abs=1e-9)
         assert tf["front_left_wheel"].translation.y == pytest.approx(p["tf"] / 2)

@@ -26,6 +26,7 @@ from tests.conftest import (
     half_mapping,
     linearised_frequencies_hz,
     optimize_and_report,
+    replay_factor,
     sine_mapping,
     worst_against_exact,
 )
@@ -239,7 +240,9 @@ def test_ga_optimises_a_half_car_and_reports_it(tmp_path):
     # the 3D replay: the body pitches as the logged pitch, the rear wheel a + b behind
     with log.open("rb") as handle:
         reader = make_reader(handle, validate_crcs=True, decoder_factories=[DecoderFactory()])
-        frames = [m for _, _, _, m in reader.iter_decoded_messages(topics=["/tf"])]
+        messages = list(reader.iter_decoded_messages(topics=["/tf", "/scene/static"]))
+    frames = [m for _, ch, _, m in messages if ch.topic == "/tf"]
+    factor = replay_factor(next(m for _, ch, _, m in messages if ch.topic == "/scene/static"))
     best = read_log(log).responses["best"]
     p = config.from_mapping(data).parameters(payload["best"])
     assert len(frames) == 50 * 3 + 1  # 3 s at 50 Hz, both ends
@@ -247,6 +250,6 @@ def test_ga_optimises_a_half_car_and_reports_it(tmp_path):
         tf = {t.child_frame_id: t for t in frames[k].transforms}
         assert set(tf) == {"body", "front_wheel", "rear_wheel", "ground"}
         pitch = np.interp(k / 50.0, best["t"], best["pitch"])  # the log keeps 200 Hz
-        assert 2 * np.arcsin(tf["body"].rotation.y) == pytest.approx(pitch, abs=1e-9)
+        assert 2 * np.arcsin(tf["body"].rotation.y) == pytest.approx(factor * pitch, abs=1e-9)
         gap = tf["front_wheel"].translation.x - tf["rear_wheel"].translation.x
         assert gap == pytest.approx(p["a"] + p["b"], rel=1e-12)

@@ -25,6 +25,7 @@ from tests.conftest import (
     assert_layout_fits,
     assert_png,
     optimize_and_report,
+    replay_factor,
     sine_mapping,
     worst_against_exact,
 )
@@ -182,14 +183,16 @@ def test_ga_optimises_logs_replays_and_reports_the_seat_car(tmp_path):
     # the 3D replay: the seat rides on its cushion above the body
     with log.open("rb") as handle:
         reader = make_reader(handle, validate_crcs=True, decoder_factories=[DecoderFactory()])
-        frames = [m for _, _, _, m in reader.iter_decoded_messages(topics=["/tf"])]
+        messages = list(reader.iter_decoded_messages(topics=["/tf", "/scene/static"]))
+    frames = [m for _, ch, _, m in messages if ch.topic == "/tf"]
+    factor = replay_factor(next(m for _, ch, _, m in messages if ch.topic == "/scene/static"))
     best = record.responses["best"]
     for k in (0, 50, 100):
         tf = {t.child_frame_id: t for t in frames[k].transforms}
         assert set(tf) == {"body", "seat", "wheel", "ground"}
         rise = tf["seat"].translation.z - tf["body"].translation.z
         relative = np.interp(k / 50.0, best["t"], best["seat"] - best["z1"])
-        assert rise == pytest.approx(0.45 + relative, abs=1e-9)
+        assert rise == pytest.approx(0.45 + factor * relative, abs=1e-9)
 
 
 def test_nsga2_front_of_the_seat_car_and_its_report(tmp_path):

@@ -56,6 +56,7 @@ def _compose(kind: Any, chosen: dict[str, CornerSpec]) -> Any:
         sensors += [corner.velocity_sensor, corner.tyre_sensor]
         velocity, tyre, damper, spring, stop = corner.fields
         where = corner.prefix.rstrip("_").replace("_", " ")
+        group = _sentence(where) if where else "Components"
         where = f"{where} " if where else ""
         signals += [
             Signal(corner.prefix + "susp_vel", velocity, "m/s", f"{where}suspension velocity"),
@@ -63,7 +64,7 @@ def _compose(kind: Any, chosen: dict[str, CornerSpec]) -> Any:
         ]
         plots.append(
             Plot(corner.prefix + "tire_load", _sentence(f"{where}total tyre force (N)"),
-                 (corner.prefix + "tire_load",))
+                 (corner.prefix + "tire_load",), group=group)
         )  # fmt: skip
         signals.append(Signal(corner.prefix + "spring_force", spring, "N", f"{where}spring force"))
         forces = [corner.prefix + "spring_force"]
@@ -77,6 +78,7 @@ def _compose(kind: Any, chosen: dict[str, CornerSpec]) -> Any:
                 corner.prefix + "spring_stop_force",
                 _sentence(f"{where}spring and stop forces on the body (N)"),
                 tuple(forces),
+                group=group,
             )
         )
         if spec.damper != "linear":
@@ -90,6 +92,7 @@ def _compose(kind: Any, chosen: dict[str, CornerSpec]) -> Any:
                     _sentence(f"{where}damper force (N) against its velocity (m/s)"),
                     (corner.prefix + "damper_force",),
                     x=corner.prefix + "susp_vel",
+                    group=group,
                 )
             )
     base_metrics, base_rig = kind.ride_metrics, kind.rig
