@@ -26,6 +26,7 @@ PHYSICAL_LIMITS = {
     "N/m^2": 1e13,
     "N/m^3": 1e16,
     "N": 1e9,
+    "Hz": 1e5,
 }
 
 

@@ -22,6 +22,7 @@ import yaml
 
 from suspga.config.checks import check_run
 from suspga.config.components import SECTION_OF, read_corners, section_keys
+from suspga.config.control import check_control, read_control
 from suspga.config.designs import parameter_value, read_design
 from suspga.config.optimisers import ALGORITHMS, read_ga, read_objective, read_pareto
 from suspga.config.paths import MAX_SCENARIO_BYTES, read_mjcf, resolve_model_path
@@ -31,6 +32,7 @@ from suspga.config.scenario import (
     SimulationSpec,
 )
 from suspga.config.yaml_reader import Reader, number, safe_load
+from suspga.control import compose as control
 from suspga.errors import InputError
 from suspga.vehicles import DEFAULT_KIND
 from suspga.vehicles.base import Kind
@@ -131,7 +133,10 @@ def from_mapping(data: Any, *, file: str = "<memory>", base_dir: Path = Path()) 
     mjcf_xml, kind = read_mjcf(model_path, veh)
     by_key = {p.key: p for p in kind.parameters.values()}
     veh = Reader(
-        top.raw("vehicle", {}), file, "vehicle", {"model", *by_key, *section_keys(kind.corners)}
+        top.raw("vehicle", {}),
+        file,
+        "vehicle",
+        {"model", "control", *by_key, *section_keys(kind.corners)},
     )
     base = dict(kind.defaults)
     for key, p in by_key.items():
@@ -139,7 +144,8 @@ def from_mapping(data: Any, *, file: str = "<memory>", base_dir: Path = Path()) 
             base[p.name] = parameter_value(veh, key, veh.raw(key), p)
     chosen, component_values = read_corners(veh, kind.corners, base_dir)
     base.update(component_values)
-    kind = compose(kind, chosen)
+    controls = read_control(veh, kind, base, dict(chosen))
+    kind = control.compose(compose(kind, chosen), controls)
 
     speeds = _speeds(top)
     speed = speeds[0]
@@ -175,6 +181,10 @@ def from_mapping(data: Any, *, file: str = "<memory>", base_dir: Path = Path()) 
         raise top.error("design", f"missing (name at least {', '.join(kind.required)} with bounds)")
     names = {g.name for g in design}
     _complete_components(veh, kind, base, names)
+    for prefix, _ in controls:  # the controller replaces the passive damper
+        corner = next(c for c in kind.corners if c.prefix == prefix)
+        if corner.cs not in names:
+            base[corner.cs] = 0.0
     for gene in design:
         if kind.parameters[gene.name].field is None and gene.low < 0:
             raise InputError(
@@ -214,10 +224,12 @@ def from_mapping(data: Any, *, file: str = "<memory>", base_dir: Path = Path()) 
         pareto=pareto,
         kind_name=kind.name,
         components=chosen,
+        controls=controls,
         mjcf_xml=mjcf_xml,
         raw=data,
         base_dir=base_dir,
     )
+    check_control(scenario, {g.name: g for g in design})
     check_run(scenario, top, sim)
     return scenario
 

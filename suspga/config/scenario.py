@@ -12,6 +12,8 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
+from suspga.control import ControlSpec
+from suspga.control import compose as control
 from suspga.optim.driver import STOP_DEFAULTS, StopRules
 from suspga.optim.ga import GAParams
 from suspga.optim.pareto_spec import ParetoSpec
@@ -109,6 +111,8 @@ class Scenario:
         kind_name: the vehicle kind its MJCF declares (``vehicles.KINDS``).
         components: the nonlinear components chosen per corner, (corner prefix,
             :class:`~suspga.vehicles.components.CornerSpec`); empty: a linear car.
+        controls: the controlled corners, (corner prefix,
+            :class:`~suspga.control.ControlSpec`); empty: passive.
         mjcf_xml: the MJCF's text, read once: a pickled scenario (a Dask worker's)
             needs no file.
         raw: the YAML mapping as read.
@@ -133,6 +137,7 @@ class Scenario:
     speed_combine: str = "max"
     kind_name: str = "quarter_car"
     components: tuple[tuple[str, CornerSpec], ...] = ()
+    controls: tuple[tuple[str, ControlSpec], ...] = ()
     mjcf_xml: str = field(default="", repr=False)
     raw: Mapping[str, Any] = field(default_factory=dict, repr=False, compare=False)
     base_dir: Path = field(default=Path(), repr=False, compare=False)
@@ -141,7 +146,7 @@ class Scenario:
     def kind(self) -> Kind:
         """The vehicle kind (its MJCF's declaration, read once when loading), with the
         scenario's nonlinear components (``vehicles.components.compose``)."""
-        return compose(KINDS[self.kind_name], self.components)
+        return control.compose(compose(KINDS[self.kind_name], self.components), self.controls)
 
     def at_speed(self, speed_mps: float) -> Scenario:
         """The same study driven at one speed only."""

@@ -19,6 +19,8 @@ from mcap.records import Attachment, Channel, Footer, Message, Metadata
 from mcap.stream_reader import StreamReader
 from zstandard import ZstdError
 
+from suspga.control import ControlSpec
+from suspga.control import compose as control_compose
 from suspga.errors import InputError
 from suspga.log.schema import METADATA, RESPONSE_LABELS, SCHEMA_VERSION
 from suspga.vehicles import KINDS, components
@@ -119,7 +121,11 @@ class RunRecord:
                 file=str(self.path),
             )
         chosen = components.from_json(self.metadata.get("components", "[]"))
-        return components.compose(KINDS[name], chosen)
+        controls = tuple(
+            (prefix, ControlSpec(**spec))
+            for prefix, spec in json.loads(self.metadata.get("controls", "[]"))
+        )
+        return control_compose.compose(components.compose(KINDS[name], chosen), controls)
 
 
 def read_log(path: Path) -> RunRecord:

@@ -33,6 +33,7 @@ GA state, fronts) at the start, in the order written, their wall-clock time in t
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import json
 import os
@@ -223,6 +224,11 @@ class RunLog:
             "schema_version": str(SCHEMA_VERSION),
             "kind": scen.kind.name,
             "components": components.to_json(scen.components),
+            **(
+                {"controls": json.dumps([[k, dataclasses.asdict(c)] for k, c in scen.controls])}
+                if scen.controls
+                else {}
+            ),
             "scenario": scen.name,
             "scenario_file": scen.source,
             "scenario_resolved": json.dumps(_jsonable(scen.raw)),

@@ -16,6 +16,7 @@ import numpy as np
 from suspga.config.scenario import Scenario
 from suspga.optim.termination import RunStopped, StopRequest
 from suspga.ride.objectives import objective
+from suspga.sim.controlled import ControlledSimulator
 from suspga.sim.model import build_model, build_pack, pack_layout_holds
 from suspga.sim.rollout import DEFAULT_MAX_BATCH_BYTES, BatchSimulator, default_threads
 from suspga.vehicles.base import Responses
@@ -80,8 +81,10 @@ class Evaluator:
         scenario = scenario.at_speed(first)
         self.model = build_model(scenario)
         self.road = scenario.road_input()
-        packs = pack_layout_holds(self.model, build_pack(scenario, 2), 2)
-        self.simulator = BatchSimulator(
+        controlled = bool(scenario.kind.controls)
+        packs = not controlled and pack_layout_holds(self.model, build_pack(scenario, 2), 2)
+        simulator = ControlledSimulator if controlled else BatchSimulator
+        self.simulator = simulator(
             self.model,
             scenario.kind,
             self.road,

@@ -17,6 +17,7 @@ import mujoco
 import numpy as np
 
 from suspga.config.scenario import Scenario
+from suspga.control import compose as control
 from suspga.errors import InputError
 from suspga.vehicles import components
 from suspga.vehicles.base import Kind
@@ -102,6 +103,9 @@ def vehicle_spec(scen: Scenario) -> mujoco.MjSpec:
             objtype=mujoco.mjtObj.mjOBJ_ACTUATOR,
             objname=corner.tyre,
         )
+    for prefix, chosen in scen.kind.controls:
+        corner = next(c for c in scen.kind.corners if c.prefix == prefix)
+        control.add_to_spec(model_spec, corner.joint, prefix, chosen, scen.parameters())
     return model_spec
 
 

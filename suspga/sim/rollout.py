@@ -234,14 +234,18 @@ class BatchSimulator:
             static_force[i] = eq.actuator_forces_n[self._tyre_ids]
         return x0, static_force, singular
 
+    def _models_for(self, n: int) -> list[mujoco.MjModel]:
+        """``n`` models of the base one (kept between calls), one per design."""
+        while len(self._models) < n:
+            self._models.append(copy.copy(self.model))
+        return self._models[:n]
+
     def _record_unpacked(
         self, full: Sequence[Mapping[str, float]]
     ) -> tuple[np.ndarray, np.ndarray, tuple[str | None, ...]]:
         """One model per design, one rollout over them all."""
         n = len(full)
-        while len(self._models) < n:
-            self._models.append(copy.copy(self.model))
-        models = self._models[:n]
+        models = self._models_for(n)
         x0, static_force, singular = self._equilibria(models, full)
         ctrl, offsets = self._controls(full)
         if self._buffers is None or self._buffers[0].shape[0] < n:

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import importlib
 
+from suspga.control import laws as control_laws
 from suspga.vehicles import components
 from suspga.vehicles.base import Kind, Parameter
 
@@ -40,3 +41,9 @@ ALL_UNITS |= {
     for c in k.corners
     for name, unit in components.METRICS.items()
 }
+# a controller's numbers and metrics (``suspga.control``), on the kinds that take one
+ALL_PARAMETERS |= {
+    name: Parameter(name, name, unit, description, None)
+    for name, (unit, description) in control_laws.CONTROL_PARAMETERS.items()
+}
+ALL_UNITS |= dict(control_laws.METRICS)

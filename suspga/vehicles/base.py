@@ -380,6 +380,8 @@ class Kind:
             forces), for logs and figures; None: nothing to add.
         max_pack: the most designs per packed model that pays for this kind (its
             pack-size sweep, docs/performance.md); None: the simulator's default.
+        controls: the scenario's controlled corners, (corner prefix,
+            ``control.ControlSpec``); empty: passive (``control.compose`` fills it).
     """
 
     name: str
@@ -407,6 +409,7 @@ class Kind:
     components: tuple[tuple[str, Any], ...] = ()
     derive: Callable[[Any, Sequence[Mapping[str, float]]], Any] | None = None
     max_pack: int | None = None
+    controls: tuple[tuple[str, Any], ...] = ()
 
     def fitted(self) -> tuple[tuple[Any, Any], ...]:
         """The corners that carry nonlinear components, with their choice: ((

@@ -95,6 +95,9 @@ class QuarterCarResponses(BatchRows):
         spring_force_n, stop_force_n: with nonlinear components, the spring's force
             (N, up on the body, static load included) and the stops' (N, + = up),
             from the travel and the design (``Kind.derive``), else None.
+        control_force_n, control_command, control_velocity_mps: with a controller
+            (``suspga.control``), its actuator's force (N, + = extension), its command
+            (N.s/m or N) and the suspension's extension rate (m/s), else None.
     """
 
     time_s: np.ndarray
@@ -111,6 +114,9 @@ class QuarterCarResponses(BatchRows):
     damper_force_n: np.ndarray | None = None
     spring_force_n: np.ndarray | None = None
     stop_force_n: np.ndarray | None = None
+    control_force_n: np.ndarray | None = None
+    control_command: np.ndarray | None = None
+    control_velocity_mps: np.ndarray | None = None
 
 
 def extract(r: Readout) -> QuarterCarResponses:

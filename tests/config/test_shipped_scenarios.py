@@ -24,9 +24,27 @@ def test_shipped_scenario_agrees_with_the_exact_reference(path):
     )
     if scen.kind.components:  # its events lie further down its (short) road: all of it
         short = scen
-    worst = worst_against_exact(short, [{}])  # {}: every gene at its midpoint
+    if scen.kind.controls:  # a sampled law: its exact reference between samples
+        worst = _worst_against_controlled(short)
+    else:
+        worst = worst_against_exact(short, [{}])  # {}: every gene at its midpoint
     if not scen.road_envelope_m:
         # a point follower on a sampled road has no converged jerk peak (docs/design.md)
         worst.pop("max_abs_body_jerk", None)
     bad = {k: v for k, v in worst.items() if v > 0.005}
     assert not bad, f"relative errors above 0.5 %: {bad}"
+
+
+def _worst_against_controlled(scen) -> dict[str, float]:
+    """Relative errors of the midpoint design against ``reference.controlled`` (shares
+    of time: absolute, a fraction of the run)."""
+    import suspga
+    from suspga.reference.controlled import scenario_metrics
+
+    [sim] = suspga.simulate(scen, [{}])
+    worst = {}
+    for name, ref in scenario_metrics(scen, {}).items():
+        got = sim.metrics[name]
+        absolute = name.startswith("time_at") or ref == 0.0
+        worst[name] = abs(got - ref) if absolute else abs(got - ref) / abs(ref)
+    return worst

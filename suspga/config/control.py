@@ -1,0 +1,114 @@
+"""Reading a corner's controller from its scenario (``vehicle.control``): the law, its
+sample rate and delay, and its numbers, each a parameter value and so possibly a gene
+(``c_max: [2000, 9000]`` under ``design:``). Problems raise
+:class:`~suspga.errors.InputError` naming the file and key."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from typing import Any
+
+from suspga.config.designs import PHYSICAL_LIMITS
+from suspga.config.yaml_reader import Reader
+from suspga.control import CONTROL_PARAMETERS, DEFAULTS, LAWS, ControlSpec, parameter_names
+from suspga.errors import InputError
+
+KEYS = {"law", "rate_hz", "delay_s", *CONTROL_PARAMETERS}
+CONTROLLED_KINDS = ("quarter_car",)  # a corner on its own joint over one wheel
+TIMESTEP_TOLERANCE = 1e-6  # relative: a rate or a delay this close is whole timesteps
+
+
+def read_control(
+    veh: Reader, kind: Any, base: dict[str, float], components: Mapping[str, Any]
+) -> tuple[tuple[str, ControlSpec], ...]:
+    """The controlled corners ((prefix, spec), ...) and their numbers, written into
+    ``base`` (name -> SI value); empty without ``vehicle.control``. ``components``:
+    the corners' nonlinear components (prefix -> ``CornerSpec``): a nonlinear damper
+    and a controller cannot share a corner."""
+    if not veh.has("control"):
+        return ()
+    chosen = components.get("")
+    if chosen is not None and chosen.damper != "linear":
+        raise veh.error("damper", f"a {chosen.damper} damper and a controller on the same corner")
+    if kind.name not in CONTROLLED_KINDS:
+        raise veh.error(
+            "control", f"a controller is available on the quarter car, not on the {kind.name}"
+        )
+    r = Reader(veh.raw("control"), veh.file, veh.sub("control"), KEYS)
+    law = r.choice("law", LAWS)
+    rate = r.number("rate_hz", positive=True)
+    delay = r.number("delay_s", 0.0, minimum=0.0)
+    used = parameter_names(law)
+    for name in CONTROL_PARAMETERS:
+        if r.has(name) and name not in used:
+            raise r.error(name, f"not a number of the {law} law (it uses {', '.join(used)})")
+    for name in used:
+        if r.has(name):
+            unit = CONTROL_PARAMETERS[name][0]
+            value = r.number(name, minimum=0.0)
+            limit = PHYSICAL_LIMITS[unit]
+            if value > limit:
+                raise r.error(name, f"{value:g} {unit} is beyond any vehicle (at most {limit:g})")
+            base[name] = value
+        elif name in DEFAULTS:
+            base[name] = DEFAULTS[name]
+    return (("", ControlSpec(law, rate, delay)),)
+
+
+def check_control(scenario: Any, genes: Mapping[str, Any]) -> None:
+    """What needs the timestep and the genes: the rate and delay in whole timesteps, the
+    passive damper not a gene nor nonlinear on a controlled corner, every number of the
+    law given, c_min <= c_max and 0 <= alpha <= 1 over the genes' bounds."""
+    kind = scenario.kind
+    file = scenario.source
+    dt = scenario.simulation.timestep_s
+    for prefix, spec in kind.controls:
+        key = f"vehicle.{prefix}control"
+        steps = 1.0 / (spec.rate_hz * dt)
+        if steps < 1 - TIMESTEP_TOLERANCE or abs(steps - round(steps)) > TIMESTEP_TOLERANCE * steps:
+            raise InputError(
+                f"{spec.rate_hz:g} Hz is not a whole number of {dt:g} s timesteps "
+                f"({steps:.4g} per sample)",
+                file=file,
+                key=f"{key}.rate_hz",
+            )
+        delay = spec.delay_s / dt
+        if abs(delay - round(delay)) > TIMESTEP_TOLERANCE * max(delay, 1.0):
+            raise InputError(
+                f"{spec.delay_s:g} s is not a whole number of {dt:g} s timesteps",
+                file=file,
+                key=f"{key}.delay_s",
+            )
+        corner = next(c for c in kind.corners if c.prefix == prefix)
+        if corner.cs in genes:
+            raise InputError(
+                f"the {spec.law} controller replaces the passive damping {corner.cs}: "
+                "not a gene here",
+                file=file,
+                key=f"design.{corner.cs}",
+            )
+        low, high = {}, {}
+        for name in parameter_names(spec.law):
+            full = prefix + name
+            if full in genes:
+                low[name], high[name] = genes[full].low, genes[full].high
+            elif full in scenario.vehicle:
+                low[name] = high[name] = scenario.vehicle[full]
+            else:
+                raise InputError(
+                    f"missing (the {spec.law} law needs it; or make {full} a gene)",
+                    file=file,
+                    key=f"{key}.{name}",
+                )
+        if "c_min" in low and low["c_max"] < high["c_min"]:
+            raise InputError(
+                f"c_min (up to {high['c_min']:g}) can exceed c_max (from {low['c_max']:g})",
+                file=file,
+                key=f"{key}.c_min",
+            )
+        if "alpha" in high and not (0.0 <= low["alpha"] and high["alpha"] <= 1.0):
+            raise InputError("must lie within 0 and 1", file=file, key=f"{key}.alpha")
+        for name in ("c_max", "c_sky", "force_limit"):
+            if name in low and not (low[name] > 0 and math.isfinite(high[name])):
+                raise InputError("must be positive", file=file, key=f"{key}.{name}")

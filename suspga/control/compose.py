@@ -1,0 +1,178 @@
+"""A kind with a controlled corner: the controller's parameters (usable as genes), the
+actuator and sensors the MJCF gets, its responses, metrics, signals and plot.
+
+The controlled element is one ``general`` actuator on the corner's suspension joint,
+named ``<prefix>control``:
+
+- semi-active: affine gain on the joint's velocity, gainprm = (0, 0, -1), so that its
+  force is ctrl * (-v_rel): the control is the damping coefficient c (N.s/m) and the
+  force follows the velocity continuously within a step, F = -c v_rel;
+- active: gain 1, the control is the force (N); with a bandwidth, ``filterexact``
+  dynamics of time constant 1 / (2 pi bandwidth_hz) between the command and the force.
+
+Sensors: the actuator's force (``<prefix>control_force``) and the joint's velocity
+(``<prefix>control_velocity``); the simulator also records each step's command as a
+column ``<prefix>control_command`` beside the sensors.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import replace
+from typing import Any
+
+import mujoco
+import numpy as np
+
+from suspga.control.laws import CONTROL_PARAMETERS, METRICS, ControlSpec, parameter_names
+from suspga.ride import statistics as st
+from suspga.vehicles.base import Parameter, Plot, Signal
+
+_COMPOSED: dict[tuple[str, ControlSpec], Any] = {}
+BOUND_TOLERANCE = 1e-9  # relative: a command at a bound within this is at it
+
+
+def actuator_name(prefix: str) -> str:
+    return prefix + "control"
+
+
+def add_to_spec(
+    model_spec: mujoco.MjSpec,
+    joint: str,
+    prefix: str,
+    spec: ControlSpec,
+    values: Mapping[str, float],
+) -> None:
+    """Adds the controlled actuator and its two sensors on ``joint``."""  # fmt: skip
+    name = actuator_name(prefix)
+    if spec.active:
+        bandwidth = values.get(prefix + "bandwidth_hz", 0.0)
+        actuator = model_spec.add_actuator(
+            name=name, target=joint, trntype=mujoco.mjtTrn.mjTRN_JOINT
+        )
+        actuator.gainprm[0] = 1.0
+        if bandwidth > 0:
+            actuator.dyntype = mujoco.mjtDyn.mjDYN_FILTEREXACT
+            actuator.dynprm[0] = 1.0 / (2 * np.pi * bandwidth)
+    else:
+        actuator = model_spec.add_actuator(
+            name=name, target=joint, trntype=mujoco.mjtTrn.mjTRN_JOINT
+        )
+        actuator.gaintype = mujoco.mjtGain.mjGAIN_AFFINE
+        actuator.gainprm[0] = 0.0
+        actuator.gainprm[2] = -1.0
+    model_spec.add_sensor(
+        name=name + "_force",
+        type=mujoco.mjtSensor.mjSENS_ACTUATORFRC,
+        objtype=mujoco.mjtObj.mjOBJ_ACTUATOR,
+        objname=name,
+    )
+    model_spec.add_sensor(
+        name=name + "_velocity",
+        type=mujoco.mjtSensor.mjSENS_JOINTVEL,
+        objtype=mujoco.mjtObj.mjOBJ_JOINT,
+        objname=joint,
+    )
+
+
+def compose(kind: Any, controls: tuple[tuple[str, ControlSpec], ...]) -> Any:
+    """The kind with its controlled corners (corner prefix, controller); none: the
+    kind itself. One object per choice (kept)."""
+    if not controls:
+        return kind
+    key = (kind.name, controls)
+    if key not in _COMPOSED:
+        _COMPOSED[key] = _compose(kind, dict(controls))
+    return _COMPOSED[key]
+
+
+def _compose(kind: Any, chosen: dict[str, ControlSpec]) -> Any:
+    parameters = dict(kind.parameters)
+    metrics = dict(kind.metrics)
+    sensors = list(kind.sensors)
+    signals, plots = list(kind.signals), list(kind.plots)
+    for prefix, spec in chosen.items():
+        for name in parameter_names(spec.law):
+            unit, description = CONTROL_PARAMETERS[name]
+            key = prefix + name
+            parameters[key] = Parameter(
+                key, key, unit, description, None, may_be_zero=name in ("alpha", "bandwidth_hz")
+            )
+        metrics.update({prefix + k: u for k, u in METRICS.items()})
+        name = actuator_name(prefix)
+        sensors += [name + "_force", name + "_velocity"]
+        where = prefix.rstrip("_").replace("_", " ")
+        where = f"{where} " if where else ""
+        unit = "N" if spec.active else "N.s/m"
+        what = "force" if spec.active else "damping"
+        signals += [
+            Signal(name + "_force", "control_force_n", "N", f"{where}controlled force"),
+            Signal(name + "_command", "control_command", unit, f"{where}commanded {what}"),
+        ]
+        plots += [
+            Plot(name + "_force", f"{where}controlled force (N, + = extension)".capitalize(),
+                 (name + "_force",), group="Control"),
+            Plot(name + "_command", f"{where}commanded {what} ({unit})".capitalize(),
+                 (name + "_command",), group="Control"),
+        ]  # fmt: skip
+    base_extract, base_metrics = kind.extract, kind.ride_metrics
+
+    (prefix, spec), *others = chosen.items()
+    if others or prefix:  # pragma: no cover - the loader allows the quarter cars only
+        raise ValueError("a controller on one corner of a quarter car only")
+    name = actuator_name(prefix)
+
+    def extract(r: Any) -> Any:
+        return replace(
+            base_extract(r),
+            control_force_n=r.value(name + "_force"),
+            control_command=r.value(name + "_command"),
+            control_velocity_mps=r.value(name + "_velocity"),
+        )
+
+    def ride_metrics(responses: Any, params: Sequence[Mapping[str, float]], **kw: Any) -> dict:
+        out = base_metrics(responses, params, **kw)
+        out.update(control_metrics(prefix, spec, responses, params))
+        return st.blank_failed(out, responses.failure)
+
+    return replace(
+        kind,
+        parameters=parameters,
+        metrics=metrics,
+        sensors=tuple(sensors),
+        signals=tuple(signals),
+        plots=tuple(plots),
+        extract=extract,
+        ride_metrics=ride_metrics,
+        controls=tuple(chosen.items()),
+    )
+
+
+def control_metrics(
+    prefix: str,
+    spec: ControlSpec,
+    responses: Any,
+    params: Sequence[Mapping[str, float]],
+) -> dict[str, np.ndarray]:
+    """One controlled corner's metrics, (n,) each: r.m.s. and peak force (N); the mean
+    power the actuator delivers (positive F v_rel, W) and the mean power dissipated
+    (positive -F v_rel, W); the fractions of time at c_min, at c_max (semi-active) and
+    at the force limit (active; 0 where they do not apply)."""
+    f, cmd, v = responses.control_force_n, responses.control_command, responses.control_velocity_mps
+    power = f * v
+    zero = np.zeros(len(f))
+
+    def share(bound: str) -> np.ndarray:
+        level = np.array([[p[prefix + bound]] for p in params])
+        near = np.abs(np.abs(cmd) - level) <= BOUND_TOLERANCE * np.maximum(np.abs(level), 1.0)
+        return np.mean(near, axis=1)
+
+    return {
+        prefix + "rms_control_force": st.rms(f),
+        prefix + "max_abs_control_force": st.max_abs(f),
+        prefix + "mean_actuator_power": np.mean(np.maximum(power, 0.0), axis=1),
+        prefix + "mean_dissipated_power": np.mean(np.maximum(-power, 0.0), axis=1),
+        prefix + "time_at_c_min": zero if spec.active else share("c_min"),
+        prefix + "time_at_c_max": zero if spec.active else share("c_max"),
+        prefix + "time_at_force_limit": share("force_limit") if spec.active else zero,
+    }
