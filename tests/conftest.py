@@ -15,10 +15,18 @@ import matplotlib.image as mpimg
 import numpy as np
 import pytest
 import yaml
+from threadpoolctl import threadpool_limits
 
 from suspga import config
 from suspga.config.scenario import Scenario
 from suspga.ride.objectives import objective
+
+# one BLAS thread per test process (and the processes tests start): the references'
+# many small matrix products slow down a hundredfold when two workers' BLAS thread
+# pools contend for two cores
+threadpool_limits(1)
+for _name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_name, "1")
 
 # Hypothesis keeps its caches outside the checkout (the suite writes nothing there)
 os.environ.setdefault(

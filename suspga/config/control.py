@@ -11,10 +11,19 @@ from typing import Any
 
 from suspga.config.designs import PHYSICAL_LIMITS
 from suspga.config.yaml_reader import Reader
-from suspga.control import CONTROL_PARAMETERS, DEFAULTS, LAWS, ControlSpec, parameter_names
+from suspga.control import (
+    CONTROL_PARAMETERS,
+    DEFAULTS,
+    LAWS,
+    WEIGHTS,
+    ControlSpec,
+    lqr,
+    parameter_names,
+)
 from suspga.errors import InputError
 
-KEYS = {"law", "rate_hz", "delay_s", *CONTROL_PARAMETERS}
+# the lqr weights nest under ``weights:`` (their genes are ``weight_<name>``)
+KEYS = {"law", "rate_hz", "delay_s", "weights"} | (set(CONTROL_PARAMETERS) - set(WEIGHTS.values()))
 CONTROLLED_KINDS = ("quarter_car",)  # a corner on its own joint over one wheel
 TIMESTEP_TOLERANCE = 1e-6  # relative: a rate or a delay this close is whole timesteps
 
@@ -40,16 +49,25 @@ def read_control(
     rate = r.number("rate_hz", positive=True)
     delay = r.number("delay_s", 0.0, minimum=0.0)
     used = parameter_names(law)
-    for name in CONTROL_PARAMETERS:
-        if r.has(name) and name not in used:
-            raise r.error(name, f"not a number of the {law} law (it uses {', '.join(used)})")
+    for name in KEYS - {"law", "rate_hz", "delay_s"}:
+        needed = name in used or (name == "weights" and law == "lqr")
+        if r.has(name) and not needed:
+            shown = ", ".join(n for n in used if n not in WEIGHTS.values())
+            raise r.error(name, f"not a number of the {law} law (it uses {shown})")
+    weights = None
+    if r.has("weights"):
+        weights = Reader(r.raw("weights"), r.file, r.sub("weights"), set(WEIGHTS))
     for name in used:
-        if r.has(name):
+        short = next((k for k, v in WEIGHTS.items() if v == name), None)
+        source, key = (weights, short) if short else (r, name)
+        if source is not None and source.has(key):
             unit = CONTROL_PARAMETERS[name][0]
-            value = r.number(name, minimum=0.0)
+            value = source.number(key, minimum=0.0)
             limit = PHYSICAL_LIMITS[unit]
             if value > limit:
-                raise r.error(name, f"{value:g} {unit} is beyond any vehicle (at most {limit:g})")
+                raise source.error(
+                    key, f"{value:g} {unit} is beyond any vehicle (at most {limit:g})"
+                )
             base[name] = value
         elif name in DEFAULTS:
             base[name] = DEFAULTS[name]
@@ -80,6 +98,12 @@ def check_control(scenario: Any, genes: Mapping[str, Any]) -> None:
                 file=file,
                 key=f"{key}.delay_s",
             )
+        if prefix + "bandwidth_hz" in genes:
+            raise InputError(
+                f"the actuator's lag is built into the model: not a gene (set {key}.bandwidth_hz)",
+                file=file,
+                key=f"design.{prefix}bandwidth_hz",
+            )
         corner = next(c for c in kind.corners if c.prefix == prefix)
         if corner.cs in genes:
             raise InputError(
@@ -96,10 +120,11 @@ def check_control(scenario: Any, genes: Mapping[str, Any]) -> None:
             elif full in scenario.vehicle:
                 low[name] = high[name] = scenario.vehicle[full]
             else:
+                short = next((k for k, v in WEIGHTS.items() if v == name), None)
                 raise InputError(
                     f"missing (the {spec.law} law needs it; or make {full} a gene)",
                     file=file,
-                    key=f"{key}.{name}",
+                    key=f"{key}.weights.{short}" if short else f"{key}.{name}",
                 )
         if "c_min" in low and low["c_max"] < high["c_min"]:
             raise InputError(
@@ -112,3 +137,16 @@ def check_control(scenario: Any, genes: Mapping[str, Any]) -> None:
         for name in ("c_max", "c_sky", "force_limit"):
             if name in low and not (low[name] > 0 and math.isfinite(high[name])):
                 raise InputError("must be positive", file=file, key=f"{key}.{name}")
+        if spec.law == "lqr":
+            _check_gain(scenario, prefix, low, f"{key}.weights")
+
+
+def _check_gain(scenario: Any, prefix: str, low: Mapping[str, float], key: str) -> None:
+    """The base design's LQR gain, with each weight at its lowest: weights that leave
+    the Riccati equation without a stabilising solution are refused here, not found
+    design by design in the run."""
+    params = {**scenario.parameters(), **{prefix + k: v for k, v in low.items()}}
+    try:
+        lqr.gain(params, prefix)
+    except ValueError as exc:
+        raise InputError(str(exc), file=scenario.source, key=key) from None

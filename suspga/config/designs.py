@@ -27,6 +27,9 @@ PHYSICAL_LIMITS = {
     "N/m^3": 1e16,
     "N": 1e9,
     "Hz": 1e5,
+    "s^4/m^2": 1e12,  # control weights (suspga.control.laws)
+    "1/m^2": 1e12,
+    "1/N^2": 1e12,
 }
 
 

@@ -1,5 +1,6 @@
 """Controlled suspensions: semi-active dampers and active actuators. The rooms:
-:mod:`.laws` (the control laws, their numbers and metrics: plain NumPy) and
+:mod:`.laws` (the control laws, their numbers and metrics: plain NumPy), :mod:`.lqr`
+(the ``lqr`` law's gain per design, from the Riccati equation) and
 :mod:`.compose` (a kind with a controlled corner: the MJCF it adds, its responses and
 metrics); the simulator that runs a controller between steps is
 ``suspga.sim.controlled``, its independent reference ``suspga.reference.controlled``."""
@@ -11,10 +12,13 @@ from suspga.control.laws import (
     LAWS,
     METRICS,
     SEMI_ACTIVE,
+    WEIGHTS,
     ControlSpec,
+    Sensed,
     command,
     force,
     initial_command,
+    law_values,
     parameter_names,
 )
 
@@ -25,9 +29,12 @@ __all__ = [
     "LAWS",
     "METRICS",
     "SEMI_ACTIVE",
+    "WEIGHTS",
     "ControlSpec",
+    "Sensed",
     "command",
     "force",
     "initial_command",
+    "law_values",
     "parameter_names",
 ]

@@ -20,11 +20,25 @@ force follows the velocity continuously, F = -c(t) v_rel, and stays dissipative:
   c_max) when v_wheel v_rel < 0, else c_min.
 - ``hybrid`` (Ahmadian 2004): alpha times the skyhook coefficient plus (1 - alpha) times
   the groundhook one (each 0 where its condition fails), clipped to [c_min, c_max].
+- ``add``, acceleration-driven damping (Savaresi, Silani & Bittanti 2005): c_max when
+  a_body v_rel > 0, else c_min.
+- ``sh_add``, mixed skyhook-ADD (Savaresi & Spelta 2007): with the crossover
+  w = 2 pi crossover_hz, the skyhook rule where a_body^2 <= w^2 v_body^2 (the body's
+  motion slower than the crossover) and the ADD rule elsewhere.
 
 Active laws set a force, limited to +-``force_limit`` (N) and delivered through a
 first-order lag of corner frequency ``bandwidth_hz`` (0: none):
 
 - ``skyhook_active``: F = -c_sky v_body, the ideal skyhook.
+- ``lqr``: full state feedback F = -K x from the design's linear model
+  (:mod:`.lqr`), the gain K solved per design from weights on the body's acceleration,
+  the travel, the dynamic tyre load and the force.
+
+What the laws read (:class:`Sensed`): the body's and the wheel's velocities, the body's
+acceleration as an accelerometer averaged over the last timestep gives it, and (for
+``lqr``) the travel, the tyre's deflection from static equilibrium and the actuator's
+force: the full state, as a wheel-travel sensor, a tyre-load estimate and the
+actuator's load cell give it.
 
 Every law runs at ``rate_hz``: it samples the state at t_j = j / rate_hz and its command,
 applied ``delay_s`` later, is held until the next one takes over. Before the first
@@ -33,13 +47,15 @@ command takes effect a semi-active damper is at c_min and an actuator at 0 N.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
-SEMI_ACTIVE = ("on_off_skyhook", "skyhook", "groundhook", "hybrid")
-ACTIVE = ("skyhook_active",)
+from suspga.control import lqr
+
+SEMI_ACTIVE = ("on_off_skyhook", "skyhook", "groundhook", "hybrid", "add", "sh_add")
+ACTIVE = ("skyhook_active", "lqr")
 LAWS = SEMI_ACTIVE + ACTIVE
 
 # control parameter -> (unit, description); each is a design value, so a gene
@@ -49,15 +65,30 @@ CONTROL_PARAMETERS: dict[str, tuple[str, str]] = {
     "c_sky": ("N.s/m", "skyhook gain"),
     "c_ground": ("N.s/m", "groundhook gain"),
     "alpha": ("-", "hybrid: the skyhook share (0..1)"),
+    "crossover_hz": ("Hz", "sh_add: where the skyhook rule hands over to ADD"),
     "force_limit": ("N", "active: the actuator's force limit"),
     "bandwidth_hz": ("Hz", "active: the actuator's corner frequency (0: no lag)"),
+    "weight_body_accel": ("s^4/m^2", "lqr: the weight on the body's acceleration squared"),
+    "weight_travel": ("1/m^2", "lqr: the weight on the travel squared"),
+    "weight_tire_load": ("1/N^2", "lqr: the weight on the dynamic tyre load squared"),
+    "weight_force": ("1/N^2", "lqr: the weight on the force squared"),
+}
+# lqr's numbers as the scenario nests them (``weights: {travel: 1e4}``) -> parameter
+WEIGHTS = {
+    "body_accel": "weight_body_accel",
+    "travel": "weight_travel",
+    "tire_load": "weight_tire_load",
+    "force": "weight_force",
 }
 _NEEDS = {
     "on_off_skyhook": ("c_min", "c_max"),
     "skyhook": ("c_min", "c_max", "c_sky"),
     "groundhook": ("c_min", "c_max", "c_ground"),
     "hybrid": ("c_min", "c_max", "c_sky", "c_ground", "alpha"),
+    "add": ("c_min", "c_max"),
+    "sh_add": ("c_min", "c_max", "crossover_hz"),
     "skyhook_active": ("c_sky", "force_limit", "bandwidth_hz"),
+    "lqr": (*WEIGHTS.values(), "force_limit", "bandwidth_hz"),
 }
 DEFAULTS = {"bandwidth_hz": 0.0}
 # a controlled corner's metrics (``compose.control_metrics``) -> unit
@@ -91,40 +122,94 @@ class ControlSpec:
         return self.law in ACTIVE
 
 
+@dataclass(frozen=True)
+class Sensed:
+    """What a controller reads at one sample, for every design: (n,) arrays.
+
+    Attributes:
+        v_body, v_wheel: vertical velocities of the body (at the corner) and the
+            wheel, m/s, + = up.
+        a_body: the body's vertical acceleration, m/s^2, the mean over the last
+            timestep (0 at the first sample).
+        travel: the suspension's extension from static equilibrium, m.
+        tire_deflection: the wheel's height above the road from static equilibrium, m
+            (+ = the tyre unloading).
+        actuator_force: an actuator's force along the extension, N (its load cell; 0
+            for a damper).
+    """
+
+    v_body: np.ndarray
+    v_wheel: np.ndarray
+    a_body: np.ndarray
+    travel: np.ndarray
+    tire_deflection: np.ndarray
+    actuator_force: np.ndarray
+
+    @property
+    def state(self) -> np.ndarray:
+        """The corner's state [travel, v_body, tire_deflection, v_wheel, actuator_force],
+        (n, 5)."""
+        return np.stack(
+            [self.travel, self.v_body, self.tire_deflection, self.v_wheel, self.actuator_force],
+            axis=1,
+        )
+
+
 def parameter_names(law: str) -> tuple[str, ...]:
     """The control parameters ``law`` uses."""
     return _NEEDS[law]
 
 
+def law_values(
+    law: str, designs: Sequence[Mapping[str, float]], prefix: str = ""
+) -> tuple[dict[str, np.ndarray], list[str | None]]:
+    """The numbers :func:`command` takes for every design of a batch: parameter name
+    -> (n,), and for ``lqr`` each design's ``gain`` (n, 5); and per design None or why
+    it has no controller (an LQR gain that cannot be solved)."""
+    values = {name: np.array([d[prefix + name] for d in designs]) for name in _NEEDS[law]}
+    why: list[str | None] = [None] * len(designs)
+    if law == "lqr":
+        values["gain"], why = lqr.gains(designs, prefix)
+    return values, why
+
+
 def initial_command(law: str, values: Mapping[str, np.ndarray]) -> np.ndarray:
     """The command before the first sample takes effect: c_min, or 0 N, (n,)."""
     if law in ACTIVE:
-        return np.zeros_like(np.asarray(values["c_sky"], dtype=float))
+        return np.zeros_like(np.asarray(values["force_limit"], dtype=float))
     return np.asarray(values["c_min"], dtype=float)
 
 
-def command(
-    law: str,
-    values: Mapping[str, np.ndarray],
-    v_body: np.ndarray,
-    v_wheel: np.ndarray,
-) -> np.ndarray:
+def command(law: str, values: Mapping[str, np.ndarray], sensed: Sensed) -> np.ndarray:
     """The command of ``law`` at one sample for every design, (n,): a damping
     coefficient (N.s/m, semi-active) or a force (N, active, limited).
 
     Args:
         law: one of :data:`LAWS`.
-        values: parameter name -> (n,) values (:data:`CONTROL_PARAMETERS`).
-        v_body, v_wheel: (n,) vertical velocities, m/s.
+        values: parameter name -> (n,) values (:data:`CONTROL_PARAMETERS`); for
+            ``lqr`` also ``gain``, (n, 5) (:func:`suspga.control.lqr.gains`).
+        sensed: what the controller reads.
     """
     p = {k: np.asarray(v, dtype=float) for k, v in values.items()}
+    v_body, v_wheel, a_body = sensed.v_body, sensed.v_wheel, sensed.a_body
     v_rel = v_body - v_wheel
-    if law == "skyhook_active":
+    if law in ACTIVE:
         limit = p["force_limit"]
-        return np.clip(-p["c_sky"] * v_body, -limit, limit)
+        if law == "skyhook_active":
+            wanted = -p["c_sky"] * v_body
+        else:
+            wanted = -np.einsum("ij,ij->i", p["gain"], sensed.state)
+        return np.clip(wanted, -limit, limit)
     c_min, c_max = p["c_min"], p["c_max"]
     if law == "on_off_skyhook":
         return np.where(v_body * v_rel > 0, c_max, c_min)
+    if law == "add":
+        return np.where(a_body * v_rel > 0, c_max, c_min)
+    if law == "sh_add":
+        w = 2 * np.pi * p["crossover_hz"]
+        slow = a_body**2 <= (w * v_body) ** 2
+        hard = np.where(slow, v_body * v_rel > 0, a_body * v_rel > 0)
+        return np.where(hard, c_max, c_min)
     with np.errstate(divide="ignore", invalid="ignore"):
         sky = np.where(v_body * v_rel > 0, p.get("c_sky", 0.0) * v_body / v_rel, 0.0)
         ground = np.where(v_wheel * v_rel < 0, -p.get("c_ground", 0.0) * v_wheel / v_rel, 0.0)

@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 from scipy.linalg import expm
 
-from suspga.control import ACTIVE, ControlSpec, command, initial_command, parameter_names
+from suspga.control import ACTIVE, ControlSpec, Sensed, command, initial_command, law_values
 from suspga.reference.nonlinear import _elevation, road_kinks_s
 from suspga.vehicles.base import GRAVITY_MPS2
 from suspga.vehicles.quarter_car import QuarterCarResponses
@@ -59,7 +59,9 @@ def quarter_car(
     time_s = np.append(out_time, 2 * out_time[-1] - out_time[-2])  # one step beyond
     ks, kt, ct, ms, mus = (params[k] for k in ("ks", "kt", "ct", "ms", "mus"))
     law = spec.law
-    values = {name: np.array([params[name]]) for name in parameter_names(law)}
+    values, why = law_values(law, [params])
+    if why[0] is not None:
+        raise ValueError(why[0])
     active = law in ACTIVE
     bandwidth = params.get("bandwidth_hz", 0.0) if active else 0.0
     tau = 1.0 / (2 * np.pi * bandwidth) if bandwidth > 0 else 0.0
@@ -114,9 +116,16 @@ def quarter_car(
     for t0, t1 in itertools.pairwise(breaks):
         # the controller at the samples in [t0, t1): a sample at t0 reads the state there
         while k < n and time_s[k] <= t0 + 1e-12:
-            if k % every == 0:
-                v_wheel, v_body = y[3], y[1]
-                cmd = command(law, values, np.array([v_body]), np.array([v_wheel]))
+            if k % every == 0:  # what the sensors give: see ``suspga.control.Sensed``
+                sensed = Sensed(
+                    v_body=np.array([y[1]]),
+                    v_wheel=np.array([y[3]]),
+                    a_body=np.array([(y[1] - out[k - 1, 1]) / dt if k else 0.0]),
+                    travel=np.array([y[0] - y[2]]),
+                    tire_deflection=np.array([y[2] - road_at(float(time_s[k]))[0]]),
+                    actuator_force=np.array([y[4] if tau else current]),
+                )
+                cmd = command(law, values, sensed)
                 pending.append((k + delay, float(cmd[0])))
             while pending and pending[0][0] <= k:
                 current = pending.pop(0)[1]

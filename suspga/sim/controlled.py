@@ -1,16 +1,18 @@
-"""Rollouts with a controller in the loop: ``mujoco.batch.Batch`` steps every design of
+"""Rollouts with a controller in the loop: ``mujoco.batch.Batch`` steps every pack of
 a chunk on the thread pool (GIL released, bit-identical to a serial loop at any thread
-count), and between steps one vectorised NumPy call of the control law sets every
-design's command at each controller sample.
+count), and between steps one vectorised NumPy call of the control law sets the
+command of every car of every pack at each controller sample.
 
 Everything else is the passive simulator's (:class:`~suspga.sim.rollout.BatchSimulator`):
-the parameters written by name, each design from its static equilibrium, the road
-replayed through the tyres, the sensors read per step. Designs run one model each (no
-packing): the law reads each car's own state.
+the parameters written by name, each design from its static equilibrium, the cars
+packed several to a model (each its own tree, its joints, actuators and sensors a
+block of the pack's arrays), the road replayed through the tyres, the sensors read per
+step, a pack in which any car fails simulated again one car per model.
 
-The controller reads what a car's sensors give: the body's and the wheel's vertical
-velocities (an accelerometer integrated, a wheel-hub sensor), here the state at the
-sample, exactly.
+The controller reads what a car's sensors give (``suspga.control.Sensed``): the body's
+and the wheel's vertical velocities, the body's acceleration over the last step, the
+travel, the tyre's deflection and the actuator's force; here from the simulated state
+at the sample, exactly.
 """
 
 from __future__ import annotations
@@ -24,18 +26,17 @@ import numpy as np
 
 from suspga import control
 from suspga.control.compose import actuator_name
-from suspga.sim.rollout import FULLPHYSICS, SINGULAR, BatchSimulator, _failure
+from suspga.sim.rollout import FULLPHYSICS, BatchSimulator
 
 
 class ControlledSimulator(BatchSimulator):
-    """A :class:`BatchSimulator` whose kind has controlled corners (``Kind.controls``).
+    """A :class:`BatchSimulator` whose kind has a controlled corner (``Kind.controls``).
 
-    The recorded sensor data carry one more column per controlled corner: the command
-    in force during each step (``<prefix>control_command``).
+    The recorded sensor data carry one more column per car: the command in force
+    during each step (``<prefix>control_command``).
     """
 
     def __init__(self, *args, **kwargs):
-        kwargs["packer"] = None
         super().__init__(*args, **kwargs)
         model = self.model
         dt = model.opt.timestep
@@ -46,75 +47,104 @@ class ControlledSimulator(BatchSimulator):
         corner = next(c for c in self.kind.corners if c.prefix == self._prefix)
         self._rel_dof = int(model.jnt_dofadr[model.joint(corner.joint).id])
         self._wheel_dof = int(model.jnt_dofadr[model.joint("wheel_hop").id])
+        self._rel_q = int(model.jnt_qposadr[model.joint(corner.joint).id])
+        self._wheel_q = int(model.jnt_qposadr[model.joint("wheel_hop").id])
+        # the road under the wheel at each step, m (held over the extra step)
+        elevation = self.road.elevation_m
+        self._road_m = np.append(elevation, elevation[-1]) - elevation[0]
         self._command_column = model.nsensordata
         name = actuator_name(self._prefix) + "_command"
         self._slices[name] = slice(self._command_column, self._command_column + 1)
 
-    def pack_size_for(self, n: int) -> int:
-        return 1
-
-    def _record(
-        self, full: Sequence[Mapping[str, float]]
-    ) -> tuple[np.ndarray, np.ndarray, tuple[str | None, ...]]:
-        n = len(full)
-        models = self._models_for(n)
-        x0, static_force, singular = self._equilibria(models, full)
-        road_ctrl, offsets = self._controls(full)  # (n or 1, nrecord, nu)
-        sensordata, state = self._run(models, full, x0, road_ctrl)
-        failure = [
-            SINGULAR if i in singular else _failure(state[i], sensordata[i], self._clock)
-            for i in range(n)
-        ]
-        layout = sensordata[:, :, None, :]
-        self._at_samples(layout, offsets, n)
-        return layout, static_force, tuple(failure)
-
-    def _run(
+    def _step_unpacked(
         self,
         models: Sequence[mujoco.MjModel],
-        full: Sequence[Mapping[str, float]],
         x0: np.ndarray,
-        road_ctrl: np.ndarray,
+        ctrl: np.ndarray,
+        designs: Sequence[Mapping[str, float]],
     ) -> tuple[np.ndarray, np.ndarray]:
-        """Steps the designs with the law in the loop: sensor data with the command
-        column (n, nstep + 1, nsensordata + 1) and a state record (n, nstep + 1,
-        1 + nq + nv: time, qpos, qvel after each step) for the failure check."""
-        n, model = len(full), self.model
-        batch = mujoco.batch.Batch(model, n, nthread=self.nthread)
-        batch.set_models(list(models))
-        scratch = mujoco.MjData(model)
+        """One model per design: packs of one."""
+        return self._step_packs(models, (), x0, ctrl, designs)
+
+    def _unusable(self, designs: Sequence[Mapping[str, float]]) -> list[str | None]:
+        """Designs whose controller cannot be built (no LQR gain)."""
+        return control.law_values(self._spec.law, designs, self._prefix)[1]
+
+    def _step_packs(
+        self,
+        packs: Sequence[mujoco.MjModel],
+        datas: Sequence[mujoco.MjData],
+        x0: np.ndarray,
+        ctrl: np.ndarray,
+        designs: Sequence[Mapping[str, float]],
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Steps the packs with the law in the loop: states (npack, nrecord, 1 + nq +
+        nv: time, qpos, qvel of a pack after each step) for the failure check, and
+        sensor data with each car's command after its sensors (npack, nrecord, size *
+        (nsensordata + 1)). A design without a controller (no LQR gain) runs with its
+        actuator at 0 and is reported failed."""
+        npack, single = len(packs), self.model
+        size = len(designs) // npack
+        nsens, nq, nv, nu = single.nsensordata, single.nq, single.nv, single.nu
+        batch = mujoco.batch.Batch(packs[0], npack, nthread=self.nthread)
+        batch.set_models(list(packs))
         qpos, qvel, act = batch.bind("qpos"), batch.bind("qvel"), batch.bind("act")
-        for i in range(n):
-            mujoco.mj_setState(models[i], scratch, x0[i], FULLPHYSICS)
-            qpos[i], qvel[i] = scratch.qpos, scratch.qvel
-            if model.na:
-                act[i] = scratch.act
-        ctrl, sensors, clock = batch.bind("ctrl"), batch.bind("sensordata"), batch.bind("time")
+        scratch = mujoco.MjData(packs[0])
+        for p in range(npack):
+            mujoco.mj_setState(packs[p], scratch, x0[p], FULLPHYSICS)
+            qpos[p], qvel[p] = scratch.qpos, scratch.qvel
+            if packs[0].na:
+                act[p] = scratch.act
+        ctrl_now, sensors, clock = batch.bind("ctrl"), batch.bind("sensordata"), batch.bind("time")
+        # the bound arrays are strided views into each simulation's data: every car's
+        # entries are picked by column, car-major within a pack (designs in order)
+        cars = np.arange(size)
+
+        def per_car(array: np.ndarray, columns: np.ndarray) -> np.ndarray:
+            return array[:, columns].reshape(npack * size)
+
+        rel_q, wheel_q = cars * nq + self._rel_q, cars * nq + self._wheel_q
+        rel_v, wheel_v = cars * nv + self._rel_dof, cars * nv + self._wheel_dof
+        command_u = cars * nu + self._actuator
+        lag = int(single.actuator_actadr[self._actuator])  # its force's state, or -1
+        force_act = cars * single.na + lag
+        q0_rel, q0_wheel = per_car(qpos, rel_q), per_car(qpos, wheel_q)
         law = self._spec.law
-        values = {
-            name: np.array([d[self._prefix + name] for d in full])
-            for name in control.parameter_names(law)
-        }
-        nsens = model.nsensordata
-        out = np.empty((n, self.nrecord, nsens + 1))
-        state = np.empty((n, self.nrecord, 1 + model.nq + model.nv))
+        values, why = control.law_values(law, designs, self._prefix)
+        off = np.array([w is not None for w in why])
+        needs_accel = law in ("add", "sh_add")
+        dt = single.opt.timestep
+        out = np.empty((npack, self.nrecord, size, nsens + 1))
+        state = np.empty((npack, self.nrecord, 1 + packs[0].nq + packs[0].nv))
         current = control.initial_command(law, values)
         pending: deque[tuple[int, np.ndarray]] = deque()
-        tyres = self._tyre_ids
-        a = self._actuator
+        tyres = [i * nu + t for i in range(size) for t in self._tyre_ids]
+        shared = ctrl.shape[0] == 1
+        v_body_before = v_wheel = v_body = np.zeros(npack * size)
         for k in range(self.nrecord):
+            if needs_accel or k % self._every == 0:
+                v_wheel = per_car(qvel, wheel_v)
+                v_body = v_wheel + per_car(qvel, rel_v)
             if k % self._every == 0:  # a sample: the state at t_k
-                v_wheel = qvel[:, self._wheel_dof].copy()
-                v_body = v_wheel + qvel[:, self._rel_dof]
-                pending.append((k + self._delay, control.command(law, values, v_body, v_wheel)))
+                sensed = control.Sensed(
+                    v_body=v_body,
+                    v_wheel=v_wheel,
+                    a_body=(v_body - v_body_before) / dt if k else np.zeros_like(v_body),
+                    travel=per_car(qpos, rel_q) - q0_rel,
+                    tire_deflection=per_car(qpos, wheel_q) - q0_wheel - self._road_m[k],
+                    actuator_force=per_car(act, force_act) if lag >= 0 else current,
+                )
+                wanted = np.where(off, 0.0, control.command(law, values, sensed))
+                pending.append((k + self._delay, wanted))
             while pending and pending[0][0] <= k:
                 current = pending.popleft()[1]
-            ctrl[:, tyres] = road_ctrl[:, k, tyres]
-            ctrl[:, a] = current
+            ctrl_now[:, tyres] = ctrl[0, k, tyres] if shared else ctrl[:, k, tyres]
+            ctrl_now[:, command_u] = current.reshape(npack, size)
             batch.step()
-            out[:, k, :nsens] = sensors
-            out[:, k, nsens] = current
+            out[:, k, :, :nsens] = sensors.reshape(npack, size, nsens)
+            out[:, k, :, nsens] = current.reshape(npack, size)
             state[:, k, 0] = clock
-            state[:, k, 1 : 1 + model.nq] = qpos
-            state[:, k, 1 + model.nq :] = qvel
-        return out, state
+            state[:, k, 1 : 1 + packs[0].nq] = qpos
+            state[:, k, 1 + packs[0].nq :] = qvel
+            v_body_before = v_body
+        return state, out.reshape(npack, self.nrecord, size * (nsens + 1))

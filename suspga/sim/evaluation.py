@@ -82,7 +82,7 @@ class Evaluator:
         self.model = build_model(scenario)
         self.road = scenario.road_input()
         controlled = bool(scenario.kind.controls)
-        packs = not controlled and pack_layout_holds(self.model, build_pack(scenario, 2), 2)
+        packs = pack_layout_holds(self.model, build_pack(scenario, 2), 2)
         simulator = ControlledSimulator if controlled else BatchSimulator
         self.simulator = simulator(
             self.model,

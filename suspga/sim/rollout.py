@@ -248,13 +248,35 @@ class BatchSimulator:
         models = self._models_for(n)
         x0, static_force, singular = self._equilibria(models, full)
         ctrl, offsets = self._controls(full)
+        state, sensordata = self._step_unpacked(models, x0, ctrl, full)
+        unusable = self._unusable(full)
+        failure = [
+            SINGULAR
+            if i in singular
+            else unusable[i] or _failure(state[i], sensordata[i], self._clock)
+            for i in range(n)
+        ]
+        self._at_samples(sensordata[:, :, None, :], offsets, n)
+        return sensordata, static_force, tuple(failure)
+
+    def _step_unpacked(
+        self,
+        models: Sequence[mujoco.MjModel],
+        x0: np.ndarray,
+        ctrl: np.ndarray,
+        designs: Sequence[Mapping[str, float]],
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Steps one model per design from ``x0`` (n, nstate) with the road's controls
+        (n or 1, nrecord, nu): states (n, nrecord, nstate) and sensor data (n,
+        nrecord, columns per design) after each step."""
+        n = len(models)
         if self._buffers is None or self._buffers[0].shape[0] < n:
             # reused between calls: no page faults for fresh output arrays each generation
             self._buffers = (
                 np.empty((n, self.nrecord, self.nstate)),
                 np.empty((n, self.nrecord, self.model.nsensordata)),
             )
-        state, sensordata = self._pool.rollout(
+        return self._pool.rollout(
             models,
             self._datas,
             x0,
@@ -263,12 +285,11 @@ class BatchSimulator:
             state=self._buffers[0][:n],
             sensordata=self._buffers[1][:n],
         )
-        failure = [
-            SINGULAR if i in singular else _failure(state[i], sensordata[i], self._clock)
-            for i in range(n)
-        ]
-        self._at_samples(sensordata[:, :, None, :], offsets, n)
-        return sensordata, static_force, tuple(failure)
+
+    def _unusable(self, designs: Sequence[Mapping[str, float]]) -> list[str | None]:
+        """Per design None, or why it cannot be simulated as it is (reported failed,
+        and simulated alone)."""
+        return [None] * len(designs)
 
     def _record_packed(
         self, full: Sequence[Mapping[str, float]], size: int
@@ -308,24 +329,20 @@ class BatchSimulator:
                 .transpose(0, 2, 1, 3)
                 .reshape(npack, self.nrecord, size * single.nu)
             )
-        state, sensordata = self._pack_buffers(packs[0], npack)
-        state, sensordata = self._pool.rollout(
-            packs,
-            datas,
-            packed_x0,
-            ctrl,
-            nstep=self.nrecord,
-            state=state,
-            sensordata=sensordata,
-        )
+        state, sensordata = self._step_packs(packs, datas, packed_x0, ctrl, padded)
         # copy i's sensors are the i-th block of its pack's: a view, no copy
-        layout = sensordata.reshape(npack, self.nrecord, size, single.nsensordata)
+        layout = sensordata.reshape(npack, self.nrecord, size, -1)
         self._at_samples(layout, offsets, n)
         failure: list[str | None] = [None] * n
+        unusable = self._unusable(full)
         again = []
         for p in range(npack):
             rows = [r for r in range(p * size, (p + 1) * size) if r < n]
-            if set(rows) & set(singular) or _failure(state[p], sensordata[p], self._clock):
+            if (
+                set(rows) & set(singular)
+                or any(unusable[r] for r in rows)
+                or _failure(state[p], sensordata[p], self._clock)
+            ):
                 again += rows
         if again:
             redo, redo_static, redo_failure = self._record_unpacked([full[r] for r in again])
@@ -334,6 +351,23 @@ class BatchSimulator:
                 static_force[r] = static
                 failure[r] = reason
         return layout, static_force[:n], tuple(failure)
+
+    def _step_packs(
+        self,
+        packs: Sequence[mujoco.MjModel],
+        datas: Sequence[mujoco.MjData],
+        x0: np.ndarray,
+        ctrl: np.ndarray,
+        designs: Sequence[Mapping[str, float]],
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Steps the packs from their states ``x0`` (npack, nstate) with the road's
+        controls (npack or 1, nrecord, nu of a pack): states (npack, nrecord, nstate)
+        and sensor data (npack, nrecord, size * columns per design) after each step.
+        ``designs``: the packs' designs in order."""
+        state, sensordata = self._pack_buffers(packs[0], len(packs))
+        return self._pool.rollout(
+            packs, datas, x0, ctrl, nstep=self.nrecord, state=state, sensordata=sensordata
+        )
 
     def _pack_buffers(self, packed: mujoco.MjModel, npack: int) -> tuple[np.ndarray, np.ndarray]:
         """Output buffers (state, sensordata) of ``npack`` packs like ``packed``, reused

@@ -17,6 +17,7 @@ from tests.conftest import ROOT, run_cli
 
 TOL = 0.005  # 0.5 %
 SHARES = ("time_at_c_min", "time_at_c_max", "time_at_force_limit")  # fractions of the run
+POWERS = ("mean_actuator_power", "mean_dissipated_power")
 
 BASE = {
     "name": "controlled",
@@ -47,8 +48,17 @@ LAWS = {
         {"c_min": 300.0, "c_max": 6000.0, "c_sky": 4000.0, "c_ground": 3000.0, "alpha": 0.5},
         {"alpha": [0.0, 1.0]},
     ),
+    "add": ({"c_min": 500.0, "c_max": 4000.0}, {"c_max": [2000, 9000]}),
+    "sh_add": (
+        {"c_min": 500.0, "c_max": 4000.0, "crossover_hz": 2.0}, {"crossover_hz": [0.5, 6.0]}
+    ),
     "skyhook_active": (
         {"c_sky": 3000.0, "force_limit": 1500.0, "bandwidth_hz": 10.0}, {"c_sky": [1000, 6000]}
+    ),
+    "lqr": (
+        {"weights": {"body_accel": 1.0, "travel": 1.0e4, "tire_load": 1.0e-6, "force": 1.0e-6},
+         "force_limit": 3000.0, "bandwidth_hz": 10.0},
+        {"weight_travel": [1.0e3, 1.0e5]},
     ),
 }  # fmt: skip
 
@@ -61,28 +71,99 @@ def scenario(law: str, rate_hz: float = 500.0, **extra) -> dict:
     return data
 
 
+def sensed(v_body, v_wheel, a_body=None, travel=None, deflection=None) -> control.Sensed:
+    zero = np.zeros(len(v_body))
+    return control.Sensed(
+        v_body=np.asarray(v_body, dtype=float),
+        v_wheel=np.asarray(v_wheel, dtype=float),
+        a_body=zero if a_body is None else np.asarray(a_body, dtype=float),
+        travel=zero if travel is None else np.asarray(travel, dtype=float),
+        tire_deflection=zero if deflection is None else np.asarray(deflection, dtype=float),
+        actuator_force=zero,
+    )
+
+
 def test_the_laws_as_their_definitions_say():
     values = {"c_min": np.array([500.0]), "c_max": np.array([5000.0]),
               "c_sky": np.array([2000.0]), "c_ground": np.array([1000.0]),
-              "alpha": np.array([0.25]), "force_limit": np.array([300.0])}  # fmt: skip
-    vb, vw = np.array([0.2, 0.2, -0.2, 0.001]), np.array([0.1, 0.3, 0.1, 0.0])
+              "alpha": np.array([0.25]), "force_limit": np.array([300.0]),
+              "crossover_hz": np.array([1.0])}  # fmt: skip
     v = {k: np.repeat(x, 4) for k, x in values.items()}
+    s = sensed([0.2, 0.2, -0.2, 0.001], [0.1, 0.3, 0.1, 0.0], a_body=[-1.0, 1.0, 1.0, 0.0])
     # v_body v_rel: +, -, +, + -> c_max, c_min, c_max, c_max
-    np.testing.assert_array_equal(
-        control.command("on_off_skyhook", v, vb, vw), [5000, 500, 5000, 5000]
-    )
+    np.testing.assert_array_equal(control.command("on_off_skyhook", v, s), [5000, 500, 5000, 5000])
     # skyhook: c_sky v_body / v_rel clipped, c_min where a damper cannot give it
-    np.testing.assert_allclose(control.command("skyhook", v, vb, vw), [4000, 500, 1333.33, 2000],
+    np.testing.assert_allclose(control.command("skyhook", v, s), [4000, 500, 1333.33, 2000],
                                rtol=1e-5)  # fmt: skip
     # groundhook: -c_ground v_wheel / v_rel where v_wheel v_rel < 0
-    np.testing.assert_allclose(control.command("groundhook", v, vb, vw), [500, 3000, 500, 500])
-    hybrid = control.command("hybrid", v, vb, vw)
+    np.testing.assert_allclose(control.command("groundhook", v, s), [500, 3000, 500, 500])
+    hybrid = control.command("hybrid", v, s)
     # 0.25 skyhook + 0.75 groundhook: (250 + 0), (0 + 2250), (333 + 250), 0 -> c_min
     np.testing.assert_allclose(hybrid, [1000, 2250, 583.333, 500], rtol=1e-5)
-    active = control.command("skyhook_active", v, vb, vw)
+    # add: a_body v_rel = -0.1, -0.1, -0.3, 0 -> all soft
+    np.testing.assert_array_equal(control.command("add", v, s), [500, 500, 500, 500])
+    # sh_add at 1 Hz: |a| <= 2 pi |v_body| (1.26 m/s^2) everywhere: the skyhook rule
+    np.testing.assert_array_equal(control.command("sh_add", v, s), [5000, 500, 5000, 5000])
+    fast = sensed([0.2, 0.2], [0.1, 0.1], a_body=[3.0, -3.0])  # above the crossover: add
+    two = {k: x[:2] for k, x in v.items()}
+    np.testing.assert_array_equal(control.command("sh_add", two, fast), [5000, 500])
+    active = control.command("skyhook_active", v, s)
     np.testing.assert_allclose(active, [-300, -300, 300, -2])  # -c_sky v_body within +-300
+    lqr = {"force_limit": np.array([1e4, 50.0]), "gain": np.array([[1.0, 2.0, 3.0, 4.0, 0.5]] * 2)}
+    state = sensed([0.2, 0.2], [0.4, 0.4], travel=[10.0, 10.0], deflection=[-1.0, -1.0])
+    # -K x = -(10 + 0.4 - 3 + 1.6) = -9, then within +-50
+    np.testing.assert_allclose(control.command("lqr", lqr, state), [-9.0, -9.0])
     # a semi-active force is dissipative: -c v_rel opposes the extension rate
-    assert np.all(control.force("skyhook", hybrid, vb - vw) * (vb - vw) <= 0)
+    v_rel = s.v_body - s.v_wheel
+    assert np.all(control.force("skyhook", hybrid, v_rel) * v_rel <= 0)
+
+
+@pytest.mark.parametrize("bandwidth_hz", [0.0, 10.0])
+def test_the_lqr_gain_is_the_riccati_optimum(bandwidth_hz):
+    """The gain against a brute-force check: the closed loop is stable and no small
+    change of the gain lowers the cost's Lyapunov value (white road velocity), with
+    the actuator's lag in the plant or without one."""
+    from scipy.linalg import solve_continuous_lyapunov
+
+    from suspga.control import lqr
+
+    params = {"ks": 20000.0, "kt": 200000.0, "ct": 100.0, "ms": 400.0, "mus": 40.0,
+              "weight_body_accel": 1.0, "weight_travel": 1e4, "weight_tire_load": 1e-4,
+              "weight_force": 1e-7, "bandwidth_hz": bandwidth_hz}  # fmt: skip
+    ks, kt, ms, mus = params["ks"], params["kt"], params["ms"], params["mus"]
+    full = lqr.gain(params)
+    if bandwidth_hz:
+        a, b = lqr.lagged_plant(params, 1 / (2 * np.pi * bandwidth_hz))
+        k = full
+    else:
+        a, b = lqr.plant(params)
+        k = full[:4]
+        assert full[4] == 0.0
+    e = np.zeros(len(k))
+    e[2], e[3] = -1.0, params["ct"] / mus  # the road's velocity as the input
+
+    def cost(gain):
+        closed = a - np.outer(b, gain)
+        if np.any(np.linalg.eigvals(closed).real >= 0):
+            return np.inf
+        x = solve_continuous_lyapunov(closed, -np.outer(e, e))
+        acc = np.zeros(len(k))
+        acc[0] = -ks / ms
+        if bandwidth_hz:
+            acc[4] = 1 / ms  # the actuator's force, a state
+        else:
+            acc = acc - gain / ms  # the commanded force, applied as it is
+        q = np.outer(acc, acc)
+        q[0, 0] += 1e4
+        q[2, 2] += 1e-4 * kt**2
+        q += 1e-7 * np.outer(gain, gain)
+        return float(np.trace(q @ x))
+
+    best = cost(k)
+    assert np.isfinite(best)
+    rng = np.random.default_rng(0)
+    for _ in range(40):
+        assert cost(k * (1 + 0.05 * rng.standard_normal(len(k)))) >= best * (1 - 1e-9)
 
 
 @pytest.mark.parametrize("law", sorted(LAWS))
@@ -99,12 +180,16 @@ def test_every_law_matches_the_exact_reference_for_five_designs(law):
     for design, sim in zip(designs, simulated, strict=True):
         assert sim.failure is None
         reference = scenario_metrics(scen, design)
+        # the power flow through the corner, W: what the actuator delivers is its
+        # positive part, often a sliver of it (an LQR's 1 W of 100 W), so both power
+        # metrics are held to 0.5 % of the flow
+        flow = reference["mean_actuator_power"] + reference["mean_dissipated_power"]
         for name, ref in reference.items():
             got = sim.metrics[name]
             if name in SHARES:  # a fraction of the run: 0.5 % of it
                 error = abs(got - ref)
-            elif name == "mean_actuator_power" and control.ACTIVE.count(law) == 0:
-                error = abs(got - ref)  # a damper delivers none: both 0
+            elif name in POWERS:
+                error = abs(got - ref) / flow
             else:
                 error = abs(got - ref) / max(abs(ref), 1e-12)
             worst[name] = max(worst.get(name, 0.0), error)
@@ -138,6 +223,21 @@ def write(tmp_path: Path, data: dict) -> Path:
     path = tmp_path / "s.yaml"
     path.write_text(yaml.safe_dump(data))
     return path
+
+
+LQR_WEIGHTS = LAWS["lqr"][0]["weights"]
+
+
+def other_law(data: dict, law: str, **change) -> None:
+    """The scenario with ``law`` and its numbers in place of its own; a list value in
+    ``change`` is a gene, any other a number of the law."""
+    numbers, _ = LAWS[law]
+    genes = {k: v for k, v in change.items() if isinstance(v, list)}
+    data["vehicle"]["control"] = {
+        "law": law, "rate_hz": 500.0, **copy.deepcopy(numbers),
+        **{k: v for k, v in change.items() if k not in genes},
+    }  # fmt: skip
+    data["design"] = {"ks": data["design"]["ks"], **genes}
 
 
 BAD = {
@@ -177,6 +277,18 @@ BAD = {
     ),
     "a missing number": (lambda d: d["vehicle"]["control"].pop("c_min"), "control.c_min"),
     "a controller on the half car": (lambda d: d["vehicle"].update(model="half_car"), "vehicle"),
+    "lqr weights without a solution": (
+        lambda d: other_law(d, "lqr", weights=dict(LQR_WEIGHTS, body_accel=0.0, force=0.0)),
+        "control.weights",
+    ),
+    "an lqr weight that is not one": (
+        lambda d: other_law(d, "lqr", weights=dict(LQR_WEIGHTS, comfort=2.0)),
+        "control.weights.comfort",
+    ),
+    "an actuator lag as a gene": (
+        lambda d: other_law(d, "skyhook_active", bandwidth_hz=[5.0, 20.0]),
+        "design.bandwidth_hz",
+    ),
 }
 
 

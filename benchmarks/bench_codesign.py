@@ -1,0 +1,118 @@
+"""What a controlled damper buys: the shipped semi-active co-design study against its
+passive twin, each run as ``suspga optimize`` runs it (a benchmark, not a test).
+
+The semi-active study is ``scenarios/quarter_car_semi_active.yaml`` (ks, c_min, c_max
+and c_sky as genes); its passive twin is the same car, road, objective and limits with
+a passive damper, ks and cs as genes (cs over the semi-active settings' whole range).
+Each study's truth is found with the same evaluator: the passive one's landscape (a
+grid polished from its best local minima, ``suspga landscape``'s method), the
+semi-active one's a multi-start polish (``make_truth.multistart``: a scrambled Sobol
+sample, L-BFGS-B then the compass search from its best points). Then the GA runs as
+users run it (the scenario's settings and stop rules) for each seed, and each final
+design is scored against its own study's truth: within 0.5 % or not.
+
+Run: python benchmarks/bench_codesign.py [--seeds 5] [--grid 41] [--sample 128]
+     [--starts 6] [--docs]
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import yaml
+from _timing import Report
+from make_truth import multistart
+
+import suspga
+from suspga.optim.problem import CachedObjective, DesignSpace
+from suspga.reference.landscape import landscape
+from suspga.sim.evaluation import Evaluator
+
+ROOT = Path(__file__).resolve().parent.parent
+SEMI_ACTIVE = ROOT / "scenarios" / "quarter_car_semi_active.yaml"
+WITHIN = 0.005  # 0.5 %
+SHOWN = ("wk_rms_body_accel", "max_abs_susp_travel", "rms_dynamic_tire_load_ratio")
+
+
+def studies() -> dict[str, suspga.Scenario]:
+    """The semi-active study and its passive twin."""
+    data = yaml.safe_load(SEMI_ACTIVE.read_text())
+    passive = copy.deepcopy(data)
+    passive["name"] = "quarter-car-passive-twin"
+    del passive["vehicle"]["control"]
+    low, high = data["design"]["c_min"][0], data["design"]["c_max"][1]
+    passive["design"] = {"ks": data["design"]["ks"], "cs": [low, high]}
+    return {
+        "passive": suspga.load(passive, base_dir=ROOT),
+        "semi-active": suspga.load(data, base_dir=ROOT),
+    }
+
+
+def truth(scen: suspga.Scenario, args) -> tuple[dict[str, float], float, int, str]:
+    """The study's optimum: design, objective, simulations, method."""
+    with Evaluator(scen) as ev:
+        problem = CachedObjective(ev.evaluate, DesignSpace.from_genes(scen.genes))
+        if len(scen.genes) == 2:
+            land = landscape(problem, grid=args.grid)
+            x, f = land.optimum, land.optimum_objective
+            method = f"landscape, grid {args.grid}"
+        else:
+            x, f = multistart(problem, args.sample, args.starts)
+            method = f"multi-start: Sobol {args.sample}, polish from the best {args.starts}"
+        sims = problem.simulations
+    return {g.name: float(v) for g, v in zip(scen.genes, x, strict=True)}, f, sims, method
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--seeds", type=int, default=5)
+    parser.add_argument("--grid", type=int, default=41)
+    parser.add_argument("--sample", type=int, default=128)
+    parser.add_argument("--starts", type=int, default=6)
+    parser.add_argument("--docs", action="store_true", help="also write docs/performance.md")
+    args = parser.parse_args()
+    out = Report("codesign", "python benchmarks/bench_codesign.py " + " ".join(sys.argv[1:]))
+    best = {}
+    for label, scen in studies().items():
+        t0 = time.perf_counter()
+        design, f_star, sims, method = truth(scen, args)
+        [at] = suspga.simulate(scen, [design])
+        shown = ", ".join(f"{k} {at.metrics[k]:.4g}" for k in SHOWN)
+        out.print(
+            f"{label}: truth {f_star:.6g} ({method}, {sims} simulations, "
+            f"{time.perf_counter() - t0:.0f} s)\n  at "
+            + ", ".join(f"{k} {v:.5g}" for k, v in design.items())
+            + f"\n  {shown}"
+        )
+        out.print(f"  {'seed':>4} {'objective':>10} {'excess %':>9} {'sims':>5} {'gens':>5}  stop")
+        rows = []
+        for seed in range(args.seeds):
+            r = suspga.optimize(scen, seed=seed)
+            excess = r.objective / f_star - 1.0
+            rows.append((excess, r.simulations))
+            out.print(
+                f"  {seed:>4} {r.objective:10.6g} {100 * excess:9.3f} {r.simulations:>5} "
+                f"{r.generations:>5}  {r.stop_reason}"
+            )
+        within = sum(e <= WITHIN for e, _ in rows)
+        out.print(
+            f"  within 0.5 % of the truth at stop: {within}/{len(rows)}; median simulations "
+            f"{statistics.median(s for _, s in rows):g}; worst excess "
+            f"{100 * max(e for e, _ in rows):.3f} %\n"
+        )
+        best[label] = f_star
+    gain = 100 * (1 - best["semi-active"] / best["passive"])
+    out.print(
+        f"semi-active optimum {best['semi-active']:.6g} against passive {best['passive']:.6g}: "
+        f"{gain:.1f} % lower Wk r.m.s. body acceleration under the same limits"
+    )
+    out.write_docs(args.docs)
+
+
+if __name__ == "__main__":
+    main()
