@@ -40,6 +40,4 @@ objective:
     max_abs_susp_travel: {max: 0.06}           # m, to the bump stops
     rms_dynamic_tire_load_ratio: {max: 0.3}    # road holding
 ga:
-  population: 12
-  generations: 30
   seed: 1

@@ -175,3 +175,25 @@ def scenario_metrics(scen: Any, design: Mapping[str, float]) -> dict[str, float]
     responses = quarter_car(params, spec, scen.road, scen.speed_mps, time_s)
     metrics = scen.kind.ride_metrics(responses, [params], body_freq=scen.body_freq)
     return {k: float(v[0]) for k, v in metrics.items()}
+
+
+SHARES = ("time_at_c_min", "time_at_c_max", "time_at_force_limit")  # fractions of the run
+POWERS = ("mean_actuator_power", "mean_dissipated_power")
+
+
+def metric_errors(got: Mapping[str, float], reference: Mapping[str, float]) -> dict[str, float]:
+    """Each metric's error against the reference: relative, except a share of time
+    (its difference, a fraction of the run) and the two powers (their difference over
+    the power flow through the corner, their sum: what an actuator delivers is the
+    positive part of F v_rel, often a sliver of the flow)."""
+    flow = reference["mean_actuator_power"] + reference["mean_dissipated_power"]
+    errors = {}
+    for name, ref in reference.items():
+        diff = abs(got[name] - ref)
+        if name in SHARES:
+            errors[name] = diff
+        elif name in POWERS:
+            errors[name] = diff / max(flow, 1e-12)
+        else:
+            errors[name] = diff / max(abs(ref), 1e-12)
+    return errors

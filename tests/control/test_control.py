@@ -12,12 +12,10 @@ import yaml
 
 import suspga
 from suspga import control
-from suspga.reference.controlled import scenario_metrics
+from suspga.reference.controlled import metric_errors, scenario_metrics
 from tests.conftest import ROOT, run_cli
 
 TOL = 0.005  # 0.5 %
-SHARES = ("time_at_c_min", "time_at_c_max", "time_at_force_limit")  # fractions of the run
-POWERS = ("mean_actuator_power", "mean_dissipated_power")
 
 BASE = {
     "name": "controlled",
@@ -179,19 +177,8 @@ def test_every_law_matches_the_exact_reference_for_five_designs(law):
     worst = {}
     for design, sim in zip(designs, simulated, strict=True):
         assert sim.failure is None
-        reference = scenario_metrics(scen, design)
-        # the power flow through the corner, W: what the actuator delivers is its
-        # positive part, often a sliver of it (an LQR's 1 W of 100 W), so both power
-        # metrics are held to 0.5 % of the flow
-        flow = reference["mean_actuator_power"] + reference["mean_dissipated_power"]
-        for name, ref in reference.items():
-            got = sim.metrics[name]
-            if name in SHARES:  # a fraction of the run: 0.5 % of it
-                error = abs(got - ref)
-            elif name in POWERS:
-                error = abs(got - ref) / flow
-            else:
-                error = abs(got - ref) / max(abs(ref), 1e-12)
+        errors = metric_errors(sim.metrics, scenario_metrics(scen, design))
+        for name, error in errors.items():
             worst[name] = max(worst.get(name, 0.0), error)
     bad = {k: v for k, v in worst.items() if v > TOL}
     assert not bad, bad
