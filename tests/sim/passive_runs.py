@@ -45,7 +45,8 @@ def run(name: str) -> dict:
     }
     if r.front is not None:
         out["front"] = [
-            [float(v).hex() for v in (*p["design"].values(), *p["objectives"].values())] for p in r.front
+            [float(v).hex() for v in (*p["design"].values(), *p["objectives"].values())]
+            for p in r.front
         ]
     return out
 
