@@ -80,9 +80,7 @@ def main() -> None:
         shown = ", ".join(
             f"{i} {dt * 1e3:g} ms" if dt else f"{i} none" for i, dt in largest.items()
         )
-        out.print(
-            f"{law:<16}" + "".join(f"{100 * e:>10.3f}" for e, _ in errors) + f"   {shown}"
-        )
+        out.print(f"{law:<16}" + "".join(f"{100 * e:>10.3f}" for e, _ in errors) + f"   {shown}")
     out.write_docs(args.docs)
 
 

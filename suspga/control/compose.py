@@ -108,14 +108,19 @@ def _compose(kind: Any, chosen: dict[str, ControlSpec]) -> Any:
         signals += [
             Signal(name + "_force", "control_force_n", "N", f"{where}controlled force"),
             Signal(name + "_command", "control_command", unit, f"{where}commanded {what}"),
+            Signal(name + "_power", "control_power_w", "W", f"{where}controlled power"),
+            Signal(name + "_velocity", "control_velocity_mps", "m/s", f"{where}extension rate"),
         ]
         plots += [
             Plot(name + "_force", f"{where}controlled force (N, + = extension)".capitalize(),
                  (name + "_force",), group="Control"),
             Plot(name + "_command", f"{where}commanded {what} ({unit})".capitalize(),
                  (name + "_command",), group="Control"),
+            Plot(name + "_power",
+                 f"{where}controlled power (W, + = delivered, - = dissipated)".capitalize(),
+                 (name + "_power",), group="Control"),
         ]  # fmt: skip
-    base_extract, base_metrics = kind.extract, kind.ride_metrics
+    base_extract, base_metrics, base_rig = kind.extract, kind.ride_metrics, kind.rig
 
     (prefix, spec), *others = chosen.items()
     if others or prefix:  # pragma: no cover - the loader allows the quarter cars only
@@ -129,6 +134,12 @@ def _compose(kind: Any, chosen: dict[str, ControlSpec]) -> Any:
             control_command=r.value(name + "_command"),
             control_velocity_mps=r.value(name + "_velocity"),
         )
+
+    def rig(responses: Any, index: int, params: Mapping[str, float], x_m: np.ndarray) -> Any:
+        drawn = base_rig(responses, index, params, x_m)
+        spring, *others = drawn.springs  # the quarter car's one corner
+        setting = control_setting(spec, responses, index, params, prefix)
+        return replace(drawn, springs=(replace(spring, setting=setting), *others))
 
     def ride_metrics(responses: Any, params: Sequence[Mapping[str, float]], **kw: Any) -> dict:
         out = base_metrics(responses, params, **kw)
@@ -144,8 +155,23 @@ def _compose(kind: Any, chosen: dict[str, ControlSpec]) -> Any:
         plots=tuple(plots),
         extract=extract,
         ride_metrics=ride_metrics,
+        rig=rig,
         controls=tuple(chosen.items()),
     )
+
+
+def control_setting(
+    spec: ControlSpec, responses: Any, index: int, params: Mapping[str, float], prefix: str
+) -> np.ndarray:
+    """A design's setting over the run, (nstep,) from 0 to 1: (c - c_min) / (c_max -
+    c_min) for a damper (0 where they are equal), |F| / force_limit for an actuator."""
+    if spec.active:
+        force = np.abs(responses.control_force_n[index])
+        return force / params[prefix + "force_limit"]
+    c_min, c_max = params[prefix + "c_min"], params[prefix + "c_max"]
+    span = c_max - c_min
+    command = responses.control_command[index]
+    return (command - c_min) / span if span > 0 else np.zeros_like(command)
 
 
 def control_metrics(

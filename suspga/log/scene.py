@@ -11,7 +11,9 @@ value by one factor, the road's with it, so that the wheel stays on the road, an
 scene says the factor above the body.
 
 A wheel off the road is drawn red (a shell around it and the gap on both its faces);
-a spring whose stop is engaged turns red.
+a spring whose stop is engaged turns red. A controlled damper or actuator is drawn as a
+bar beside its spring, its colour its setting: pale blue at c_min (or no force), deep
+magenta at c_max (or the force limit), the scene's label says so.
 
 The scene is complete at every instant, also after a seek (when the viewer replays
 only the latest message of each topic before the new time): everything that does not
@@ -73,8 +75,11 @@ def frames(rig: Rig, road: RoadInput, start_ns: int, tracks: Mapping[str, RoadIn
         *(_wheel_entity(name, stamp) for name, _, _ in rig.wheels),
         *(_box_entity(b, stamp) for b in rig.boxes),
     ]
-    if factor > 1:
-        static.append(_label_entity(rig.boxes[0], f"vertical motion x{factor}", stamp))
+    labels = [f"vertical motion x{factor}"] if factor > 1 else []
+    if any(s.setting is not None for s in rig.springs):
+        labels.append("damper: pale blue soft, magenta hard")
+    if labels:
+        static.append(_label_entity(rig.boxes[0], " | ".join(labels), stamp))
     yield STATIC, start_ns, fm.SceneUpdate(entities=static)
     step = max(1, round(1.0 / (REPLAY_RATE_HZ * road.timestep_s)))
     lead = rig.boxes[0]
@@ -103,6 +108,17 @@ def frames(rig: Rig, road: RoadInput, start_ns: int, tracks: Mapping[str, RoadIn
                 stamp,
             )
             for i, s in enumerate(rig.springs)
+        ]
+        coils += [
+            _line_entity(
+                f"damper_{i}",
+                _bar(float(s.x[k]) + DAMPER_OFFSET_M, float(s.low[k]), float(s.high[k]), s.y),
+                setting_rgb(float(s.setting[k])),
+                0.09,
+                stamp,
+            )
+            for i, s in enumerate(rig.springs)
+            if s.setting is not None
         ]
         coils += [
             _contact_entity(
@@ -190,6 +206,20 @@ def _scaled_road(road: RoadInput, factor: float) -> RoadInput:
 SPRING_RGB = (0.85, 0.6, 0.2)
 STOP_RGB = (0.85, 0.1, 0.1)  # a spring whose bump or rebound stop is engaged
 AIR_RGB = (0.9, 0.1, 0.1)  # the gap under a wheel off the road
+SOFT_RGB = (0.55, 0.8, 1.0)  # a controlled damper at c_min, an actuator at no force
+HARD_RGB = (0.75, 0.0, 0.55)  # at c_max, at the force limit
+DAMPER_OFFSET_M = 0.3  # the controlled element's bar, ahead of its spring
+
+
+def setting_rgb(setting: float) -> tuple[float, float, float]:
+    """The colour of a setting from 0 (soft) to 1 (hard), clipped."""
+    u = min(max(setting, 0.0), 1.0) if np.isfinite(setting) else 0.0
+    return tuple(a + u * (b - a) for a, b in zip(SOFT_RGB, HARD_RGB, strict=True))
+
+
+def _bar(x: float, low: float, high: float, y: float) -> list[fm.Point3]:
+    """A damper's body and rod between two heights: a straight line."""
+    return [fm.Point3(x=x, y=y, z=low), fm.Point3(x=x, y=y, z=high)]
 
 
 def _nearest(lines: Mapping[float, RoadInput], y: float) -> tuple[float, RoadInput]:

@@ -312,6 +312,9 @@ class Spring:
         high: (nstep,) upper end's height, m.
         engaged: (nstep,) whether a stop beside it is engaged (drawn red), or None.
         y: its lateral position, m (left: positive).
+        setting: (nstep,) a controlled damper's or actuator's setting beside it, from
+            0 (c_min; no force) to 1 (c_max; the force limit), or None: no controlled
+            element drawn.
     """
 
     x: np.ndarray
@@ -319,6 +322,7 @@ class Spring:
     high: np.ndarray
     engaged: np.ndarray | None = None
     y: float = 0.0
+    setting: np.ndarray | None = None
 
 
 @dataclass(frozen=True)

@@ -118,6 +118,14 @@ class QuarterCarResponses(BatchRows):
     control_command: np.ndarray | None = None
     control_velocity_mps: np.ndarray | None = None
 
+    @property
+    def control_power_w(self) -> np.ndarray | None:
+        """The controlled element's power, F v_rel (W, + = delivered to the car: an
+        actuator working; - = dissipated), (n, nstep); None without a controller."""
+        if self.control_force_n is None:
+            return None
+        return self.control_force_n * self.control_velocity_mps
+
 
 def extract(r: Readout) -> QuarterCarResponses:
     """Responses from the MJCF's sensors (``body_pos``, ``body_vel``, ``wheel_pos``,

@@ -298,3 +298,54 @@ def test_the_shipped_controlled_scenario_loads_and_runs():
     assert scen.kind.controls
     [sim] = suspga.simulate(scen, [{}])
     assert sim.failure is None and np.isfinite(sim.objective)
+
+
+def test_the_replay_colours_the_damper_by_its_setting():
+    from suspga.log import scene
+    from suspga.sim.evaluation import Evaluator
+    from tests.log.test_scene import decoded
+
+    scen = suspga.load(scenario("on_off_skyhook", rate_hz=100.0))
+    params = scen.parameters()
+    with Evaluator(scen, threads=1) as ev:
+        responses = ev.responses([{}])
+    road = scen.road_input()
+    drawn = scen.kind.rig(responses, 0, params, road.distance_m)
+    [spring] = drawn.springs
+    hard = responses.control_command[0] == params["c_max"]
+    np.testing.assert_array_equal(spring.setting, hard.astype(float))  # 0 soft, 1 hard
+    colours = {}
+    for topic, t_ns, message in scene.frames(drawn, road, 0):
+        if topic != scene.MOVING:
+            continue
+        [bar] = [e for e in decoded(message).entities if e.id == "damper_0"]
+        k = round(t_ns / 1e9 / road.timestep_s)
+        c = bar.lines[0].color
+        colours[bool(hard[k])] = (c.r, c.g, c.b)
+    assert colours[False] == pytest.approx(scene.SOFT_RGB)
+    assert colours[True] == pytest.approx(scene.HARD_RGB)
+
+
+@pytest.mark.parametrize("law", ["skyhook", "skyhook_active"])
+def test_a_controlled_run_logs_its_force_command_and_power_by_their_laws(law, tmp_path):
+    from tests.conftest import assert_layout_fits, assert_png, optimize_and_report
+
+    data = scenario(law)
+    data["ga"] = {"population": 6, "generations": 1, "seed": 2}
+    _, log, _ = optimize_and_report(tmp_path, data)
+    record = suspga.read_log(log)
+    best = {k: np.asarray(v) for k, v in record.responses["best"].items()}
+    genes = record.response_genes["best"]
+    force, command = best["control_force"], best["control_command"]
+    velocity, power = best["control_velocity"], best["control_power"]
+    np.testing.assert_allclose(power, force * velocity, rtol=1e-12, atol=1e-9)
+    if law == "skyhook_active":  # the force follows the command through the lag
+        limit = data["vehicle"]["control"]["force_limit"]
+        assert np.all(np.abs(command) <= limit) and np.abs(force).max() <= limit * (1 + 1e-9)
+    else:  # a damper: F = -c v_rel with c within its bounds, the force never delivering
+        params = {**data["vehicle"]["control"], **genes}
+        assert np.all((command >= params["c_min"]) & (command <= params["c_max"]))
+        np.testing.assert_allclose(force, -command * velocity, rtol=1e-9, atol=1e-6)
+        assert np.all(power <= 1e-9)
+    assert_png(tmp_path / "report" / "control_power.png")
+    assert_layout_fits(log, tmp_path / "layout.json", ["--for", str(log)])
