@@ -2,9 +2,10 @@
 
 The shipped semi-active study's car and road (``scenarios/quarter_car_semi_active.yaml``,
 cut to ``--seconds`` of road), 100 designs on one thread: the skyhook law at 500 Hz
-(``mujoco.batch`` stepping every design, one NumPy call per controller sample) against
+(``mujoco.batch`` rollouts between controller samples, one NumPy call per sample) against
 the same car with a passive damper (``cs`` a gene: the packed ``mujoco.rollout`` path).
-Where the controlled time goes: the batch's steps, the law, the Python loop.
+Where the controlled time goes: the batch's rollouts (MuJoCo's steps and recording),
+the law, the rest (the Python loop per sample, the inputs and outputs arranged).
 
     python benchmarks/bench_control.py [--docs]
 """
@@ -75,7 +76,7 @@ def main() -> None:
     import mujoco.batch
 
     totals = {"step": 0.0, "law": 0.0}
-    add_timer(mujoco.batch.Batch, "step", totals, "step")
+    add_timer(mujoco.batch.Batch, "rollout", totals, "step")
     add_timer(control.laws, "command", totals, "law")
     control.command = control.laws.command
     t_timed = timed(controlled, designs_c, 1)
@@ -88,9 +89,9 @@ def main() -> None:
     report.print(f"controlled / passive throughput {t_passive / t_control:7.2f}")
     other = t_timed - totals["step"] - totals["law"]
     report.print(
-        f"controlled time: MuJoCo steps {100 * totals['step'] / t_timed:.0f} %, "
+        f"controlled time: batch rollouts {100 * totals['step'] / t_timed:.0f} %, "
         f"the law {100 * totals['law'] / t_timed:.0f} %, "
-        f"the loop and recording {100 * other / t_timed:.0f} %"
+        f"the rest {100 * other / t_timed:.0f} %"
     )
     report.write_docs(args.docs)
 

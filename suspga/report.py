@@ -361,6 +361,93 @@ def hypervolume_figure(record: RunRecord, path: Path) -> None:
     save_figure(fig, path)
 
 
+COMFORT = "wk_rms_body_accel"  # the trade-off figure's axes: ISO 2631 comfort
+TRADE_AGAINST = ("rms_susp_travel", "rms_dynamic_tire_load_ratio")  # travel, road holding
+
+
+def suspension_label(record: RunRecord) -> str:
+    """What suspends a log's car: ``passive`` or its control law, with the scenario."""
+    raw = _resolved(record)
+    law = (raw.get("vehicle") or {}).get("control", {}).get("law")
+    return f"{law or 'passive'} ({record.scenario_name})"
+
+
+def _resolved(record: RunRecord) -> dict:
+    import json
+
+    try:
+        return json.loads(record.metadata.get("scenario_resolved", "{}"))
+    except ValueError:
+        return {}
+
+
+def feasible_designs(record: RunRecord) -> list[dict]:
+    """The log's evaluated designs (finite objective) that meet its constraints (an
+    NSGA-II run's, or a GA objective's), each once."""
+    raw = _resolved(record)
+    limits = dict(raw.get("constraints") or {})
+    objective = raw.get("objective")
+    if isinstance(objective, dict):
+        limits.update(objective.get("constraints") or {})
+    seen, out = set(), []
+    for i in record.individuals:
+        key = tuple(sorted(i["genes"].items()))
+        if i["objective"] is None or key in seen:
+            continue
+        m = i["metrics"]
+        ok = all(
+            m.get(name) is not None
+            and (bound.get("min") is None or m[name] >= bound["min"])
+            and (bound.get("max") is None or m[name] <= bound["max"])
+            for name, bound in limits.items()
+        )
+        if ok:
+            seen.add(key)
+            out.append(i)
+    return out
+
+
+def non_dominated(points: np.ndarray) -> np.ndarray:
+    """The indices of the points (n, 2) no other point beats in both coordinates (both
+    minimised), in order of the first coordinate."""
+    order = np.lexsort((points[:, 1], points[:, 0]))
+    kept, best = [], np.inf
+    for i in order:
+        if points[i, 1] < best:
+            kept.append(i)
+            best = points[i, 1]
+    return np.array(kept, dtype=int)
+
+
+def tradeoff_figure(records: list[RunRecord], units: dict[str, str], path: Path) -> None:
+    """The classic trade-off (Hrovat 1997): comfort (ISO 2631 Wk r.m.s. body
+    acceleration) against travel and against the dynamic tyre load, for every log's
+    feasible designs, each log's non-dominated designs joined: passive, semi-active and
+    active suspensions on one figure."""
+    fig, axes = plt.subplots(1, 2, figsize=(12, 5.2), constrained_layout=True)
+    colours = plt.cm.tab10(np.arange(len(records)) % 10)
+    for record, colour in zip(records, colours, strict=True):
+        designs = feasible_designs(record)
+        label = suspension_label(record)
+        for ax, x_name in zip(axes, TRADE_AGAINST, strict=True):
+            pts = np.array([[d["metrics"][x_name], d["metrics"][COMFORT]] for d in designs])
+            if not len(pts):
+                continue
+            ax.scatter(pts[:, 0], pts[:, 1], s=5, color=colour, alpha=0.25)
+            front = pts[non_dominated(pts)]
+            ax.plot(front[:, 0], front[:, 1], marker="o", ms=3.5, lw=1.4, color=colour,
+                    label=f"{label}: {len(designs)} feasible designs")  # fmt: skip
+    for ax, x_name in zip(axes, TRADE_AGAINST, strict=True):
+        ax.set_xlabel(f"{x_name} ({units.get(x_name, '-')})")
+        ax.set_ylabel(f"{COMFORT} ({units.get(COMFORT, '-')})")
+        ax.grid(alpha=0.3)
+    axes[0].set_title("comfort against suspension travel", fontsize=10)
+    axes[1].set_title("comfort against road holding", fontsize=10)
+    axes[1].legend(fontsize=8, loc="upper right")
+    fig.suptitle("Ride trade-off: points are feasible designs, lines their non-dominated set")
+    save_figure(fig, path)
+
+
 def figures(record: RunRecord) -> dict[str, Callable[[Path], None]]:
     """File name -> drawer of each figure a log supports: NSGA-II's front and
     hypervolume or the GA's population and convergence, then one figure per entry of

@@ -176,6 +176,15 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="DIR",
         help="folder for the PNG files (default: next to the log, <log>-report/)",
     )
+    rep.add_argument(
+        "--against",
+        type=Path,
+        nargs="+",
+        default=[],
+        metavar="LOG",
+        help="other run logs of the same car (passive, semi-active, active) drawn with this "
+        "one on the comfort-against-travel and tyre-load trade-off figure (tradeoff.png)",
+    )
     rep.add_argument("--json", action="store_true", help="print the summary as one JSON object")
 
     ins = commands.add_parser(

@@ -32,7 +32,7 @@ from suspga.roads import iri
 from suspga.roads.profile import Profile, as_profile
 from suspga.roads.two_track import TRACKS, TwoTrackRoad, coherence
 from suspga.sim.evaluation import Evaluator
-from suspga.vehicles import KINDS
+from suspga.vehicles import ALL_UNITS, KINDS
 
 
 def _check_output(path: Path, flag: str) -> None:
@@ -510,10 +510,31 @@ def _front_summary(record: RunRecord) -> dict:
     }
 
 
+def _check_tradeoff(records: list) -> None:
+    """Every log of a trade-off figure has a feasible design with its metrics."""
+    for r in records:
+        designs = report.feasible_designs(r)
+        if not designs:
+            raise InputError("holds no feasible design to draw", file=str(r.path))
+        for name in (report.COMFORT, *report.TRADE_AGAINST):
+            if designs[0]["metrics"].get(name) is None:
+                raise InputError(
+                    f"has no {name} metric for the trade-off figure (a quarter car's)",
+                    file=str(r.path),
+                )
+
+
 def cmd_report(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
     record = read_log(args.log)
     if not record.generations:
         raise InputError("the log holds no complete generation", file=str(args.log))
+    compared = [record]
+    for other in args.against:
+        if other.resolve() == args.log.resolve():
+            raise InputError("is the log being reported", file=str(other), key="--against")
+        compared.append(read_log(other))
+    if args.against or record.kind.controls:
+        _check_tradeoff(compared)
     folder = args.out or args.log.with_name(args.log.stem + "-report")
     if folder.exists() and not folder.is_dir():
         raise InputError(f"{folder} exists and is not a folder", file="--out")
@@ -527,7 +548,10 @@ def cmd_report(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
             ) from None
     _check_output(folder / "x.png", "--out")
     written = []
-    for name, draw in report.figures(record).items():
+    drawers = report.figures(record)
+    if args.against or record.kind.controls:
+        drawers["tradeoff.png"] = lambda p: report.tradeoff_figure(compared, ALL_UNITS, p)
+    for name, draw in drawers.items():
         draw(folder / name)
         written.append(str(folder / name))
     summary = {**_summary(record), "figures": written}
