@@ -24,28 +24,57 @@ from suspga.errors import InputError
 
 # the lqr weights nest under ``weights:`` (their genes are ``weight_<name>``)
 KEYS = {"law", "rate_hz", "delay_s", "weights"} | (set(CONTROL_PARAMETERS) - set(WEIGHTS.values()))
-CONTROLLED_KINDS = ("quarter_car",)  # a corner on its own joint over one wheel
+CONTROLLED_KINDS = ("quarter_car", "half_car")  # the kinds with a controlled reference
 TIMESTEP_TOLERANCE = 1e-6  # relative: a rate or a delay this close is whole timesteps
+
+
+def control_keys(corners: tuple[Any, ...]) -> list[str]:
+    """The ``vehicle:`` key of each corner's controller: ``control`` on a quarter car,
+    ``front_control`` ... on the half and full cars."""
+    return [c.prefix + "control" for c in corners]
 
 
 def read_control(
     veh: Reader, kind: Any, base: dict[str, float], components: Mapping[str, Any]
 ) -> tuple[tuple[str, ControlSpec], ...]:
-    """The controlled corners ((prefix, spec), ...) and their numbers, written into
-    ``base`` (name -> SI value); empty without ``vehicle.control``. ``components``:
-    the corners' nonlinear components (prefix -> ``CornerSpec``): a nonlinear damper
-    and a controller cannot share a corner."""
-    if not veh.has("control"):
-        return ()
-    chosen = components.get("")
+    """The controlled corners ((prefix, spec), ...) and their numbers (with the corner's
+    prefix), written into ``base`` (name -> SI value); empty without a controller.
+    ``components``: the corners' nonlinear components (prefix -> ``CornerSpec``): a
+    nonlinear damper and a controller cannot share a corner."""
+    out = []
+    for corner in kind.corners:
+        key = corner.prefix + "control"
+        if veh.has(key) and kind.name not in CONTROLLED_KINDS:
+            raise veh.error(
+                key,
+                f"a controller is available on the {' and the '.join(CONTROLLED_KINDS)}, "
+                f"not on the {kind.name}",
+            )
+        if veh.has(key):
+            spec = _read_one(veh, key, kind, corner.prefix, base, components)
+            out.append((corner.prefix, spec))
+    return tuple(out)
+
+
+def _read_one(
+    veh: Reader,
+    key: str,
+    kind: Any,
+    prefix: str,
+    base: dict[str, float],
+    components: Mapping[str, Any],
+) -> ControlSpec:
+    chosen = components.get(prefix)
     if chosen is not None and chosen.damper != "linear":
-        raise veh.error("damper", f"a {chosen.damper} damper and a controller on the same corner")
-    if kind.name not in CONTROLLED_KINDS:
         raise veh.error(
-            "control", f"a controller is available on the quarter car, not on the {kind.name}"
+            prefix + "damper", f"a {chosen.damper} damper and a controller on the same corner"
         )
-    r = Reader(veh.raw("control"), veh.file, veh.sub("control"), KEYS)
+    r = Reader(veh.raw(key), veh.file, veh.sub(key), KEYS)
     law = r.choice("law", LAWS)
+    if law == "lqr" and kind.name != "quarter_car":
+        raise r.error(
+            "law", f"lqr solves the quarter car's gain; not available on the {kind.name}"
+        )
     rate = r.number("rate_hz", positive=True)
     delay = r.number("delay_s", 0.0, minimum=0.0)
     used = parameter_names(law)
@@ -68,10 +97,10 @@ def read_control(
                 raise source.error(
                     key, f"{value:g} {unit} is beyond any vehicle (at most {limit:g})"
                 )
-            base[name] = value
+            base[prefix + name] = value
         elif name in DEFAULTS:
-            base[name] = DEFAULTS[name]
-    return (("", ControlSpec(law, rate, delay)),)
+            base[prefix + name] = DEFAULTS[name]
+    return ControlSpec(law, rate, delay)
 
 
 def check_control(scenario: Any, genes: Mapping[str, Any]) -> None:

@@ -22,7 +22,7 @@ import yaml
 
 from suspga.config.checks import check_run
 from suspga.config.components import SECTION_OF, read_corners, section_keys
-from suspga.config.control import check_control, read_control
+from suspga.config.control import check_control, control_keys, read_control
 from suspga.config.designs import parameter_value, read_design
 from suspga.config.optimisers import ALGORITHMS, read_ga, read_objective, read_pareto
 from suspga.config.paths import MAX_SCENARIO_BYTES, read_mjcf, resolve_model_path
@@ -136,7 +136,7 @@ def from_mapping(data: Any, *, file: str = "<memory>", base_dir: Path = Path()) 
         top.raw("vehicle", {}),
         file,
         "vehicle",
-        {"model", "control", *by_key, *section_keys(kind.corners)},
+        {"model", *control_keys(kind.corners), *by_key, *section_keys(kind.corners)},
     )
     base = dict(kind.defaults)
     for key, p in by_key.items():

@@ -10,15 +10,17 @@ named ``<prefix>control``:
 - active: gain 1, the control is the force (N); with a bandwidth, ``filterexact``
   dynamics of time constant 1 / (2 pi bandwidth_hz) between the command and the force.
 
-Sensors: the actuator's force (``<prefix>control_force``) and the joint's velocity
-(``<prefix>control_velocity``); the simulator also records each step's command as a
-column ``<prefix>control_command`` beside the sensors.
+Its gear is the corner's sign (+1 where the joint's coordinate is the extension, -1
+where it is the compression), so that the actuator's length is the extension. Sensors:
+the actuator's force (``<prefix>control_force``, along the extension) and velocity
+(``<prefix>control_velocity``, the extension rate); the simulator also records each
+step's command as a column ``<prefix>control_command`` beside the sensors.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import replace
+from dataclasses import field, fields, make_dataclass, replace
 from typing import Any
 
 import mujoco
@@ -38,12 +40,15 @@ def actuator_name(prefix: str) -> str:
 
 def add_to_spec(
     model_spec: mujoco.MjSpec,
-    joint: str,
+    corner: Any,
     prefix: str,
     spec: ControlSpec,
     values: Mapping[str, float],
 ) -> None:
-    """Adds the controlled actuator and its two sensors on ``joint``."""  # fmt: skip
+    """Adds the controlled actuator and its two sensors on the corner's joint. The
+    actuator's gear is the corner's sign, so that its length is the extension whatever
+    the joint's coordinate: its force and velocity are along the extension."""
+    joint = corner.joint
     name = actuator_name(prefix)
     if spec.active:
         bandwidth = values.get(prefix + "bandwidth_hz", 0.0)
@@ -51,6 +56,7 @@ def add_to_spec(
             name=name, target=joint, trntype=mujoco.mjtTrn.mjTRN_JOINT
         )
         actuator.gainprm[0] = 1.0
+        actuator.gear[0] = corner.sign
         if bandwidth > 0:
             actuator.dyntype = mujoco.mjtDyn.mjDYN_FILTEREXACT
             actuator.dynprm[0] = 1.0 / (2 * np.pi * bandwidth)
@@ -61,6 +67,7 @@ def add_to_spec(
         actuator.gaintype = mujoco.mjtGain.mjGAIN_AFFINE
         actuator.gainprm[0] = 0.0
         actuator.gainprm[2] = -1.0
+        actuator.gear[0] = corner.sign
     model_spec.add_sensor(
         name=name + "_force",
         type=mujoco.mjtSensor.mjSENS_ACTUATORFRC,
@@ -69,10 +76,53 @@ def add_to_spec(
     )
     model_spec.add_sensor(
         name=name + "_velocity",
-        type=mujoco.mjtSensor.mjSENS_JOINTVEL,
-        objtype=mujoco.mjtObj.mjOBJ_JOINT,
-        objname=joint,
+        type=mujoco.mjtSensor.mjSENS_ACTUATORVEL,
+        objtype=mujoco.mjtObj.mjOBJ_ACTUATOR,
+        objname=name,
     )
+
+
+# a controlled corner's responses, (n, nstep) each, as ``<prefix><name>`` fields
+FORCE = "control_force_n"  # the actuator's force, N, + = extension
+COMMAND = "control_command"  # its command: N.s/m (semi-active) or N (active)
+VELOCITY = "control_velocity_mps"  # the corner's extension rate, m/s
+POWER = "control_power_w"  # F v_rel, W, + = delivered to the car
+_RESPONSES: dict[tuple[type, tuple[str, ...]], type] = {}
+
+
+def with_controls(
+    responses: Any, corners: Mapping[str, tuple[np.ndarray, np.ndarray, np.ndarray]]
+) -> Any:
+    """A kind's responses with each controlled corner's force, command and extension
+    rate (prefix -> three (n, nstep) arrays) and their power, as fields of a subclass
+    of the kind's responses class (made once per class and corners)."""
+    values = {f.name: getattr(responses, f.name) for f in fields(responses)}
+    for prefix, (force, command, velocity) in corners.items():
+        values.update({
+            prefix + FORCE: force, prefix + COMMAND: command, prefix + VELOCITY: velocity,
+            prefix + POWER: force * velocity,
+        })  # fmt: skip
+    return _rebuild(type(responses), tuple(corners), values)
+
+
+def _rebuild(base: type, prefixes: tuple[str, ...], values: dict[str, Any]) -> Any:
+    """An instance of the controlled subclass of ``base`` (made here once, and so
+    picklable: an instance pickles as this call)."""
+    key = (base, prefixes)
+    if key not in _RESPONSES:
+        names = [p + n for p in prefixes for n in (FORCE, COMMAND, VELOCITY, POWER)]
+
+        def reduce(self: Any) -> tuple:
+            return _rebuild, (base, prefixes, {f.name: getattr(self, f.name) for f in fields(self)})
+
+        _RESPONSES[key] = make_dataclass(
+            f"Controlled{base.__name__}",
+            [(n, np.ndarray | None, field(default=None)) for n in names],
+            bases=(base,),
+            frozen=True,
+            namespace={"__reduce__": reduce},
+        )
+    return _RESPONSES[key](**values)
 
 
 def compose(kind: Any, controls: tuple[tuple[str, ControlSpec], ...]) -> Any:
@@ -106,10 +156,10 @@ def _compose(kind: Any, chosen: dict[str, ControlSpec]) -> Any:
         unit = "N" if spec.active else "N.s/m"
         what = "force" if spec.active else "damping"
         signals += [
-            Signal(name + "_force", "control_force_n", "N", f"{where}controlled force"),
-            Signal(name + "_command", "control_command", unit, f"{where}commanded {what}"),
-            Signal(name + "_power", "control_power_w", "W", f"{where}controlled power"),
-            Signal(name + "_velocity", "control_velocity_mps", "m/s", f"{where}extension rate"),
+            Signal(name + "_force", prefix + FORCE, "N", f"{where}controlled force"),
+            Signal(name + "_command", prefix + COMMAND, unit, f"{where}commanded {what}"),
+            Signal(name + "_power", prefix + POWER, "W", f"{where}controlled power"),
+            Signal(name + "_velocity", prefix + VELOCITY, "m/s", f"{where}extension rate"),
         ]
         plots += [
             Plot(name + "_force", f"{where}controlled force (N, + = extension)".capitalize(),
@@ -121,29 +171,33 @@ def _compose(kind: Any, chosen: dict[str, ControlSpec]) -> Any:
                  (name + "_power",), group="Control"),
         ]  # fmt: skip
     base_extract, base_metrics, base_rig = kind.extract, kind.ride_metrics, kind.rig
-
-    (prefix, spec), *others = chosen.items()
-    if others or prefix:  # pragma: no cover - the loader allows the quarter cars only
-        raise ValueError("a controller on one corner of a quarter car only")
-    name = actuator_name(prefix)
+    springs = {c.prefix: c.index for c in kind.corners}
 
     def extract(r: Any) -> Any:
-        return replace(
+        return with_controls(
             base_extract(r),
-            control_force_n=r.value(name + "_force"),
-            control_command=r.value(name + "_command"),
-            control_velocity_mps=r.value(name + "_velocity"),
+            {
+                prefix: tuple(
+                    r.value(actuator_name(prefix) + suffix)
+                    for suffix in ("_force", "_command", "_velocity")
+                )
+                for prefix in chosen
+            },
         )
 
     def rig(responses: Any, index: int, params: Mapping[str, float], x_m: np.ndarray) -> Any:
         drawn = base_rig(responses, index, params, x_m)
-        spring, *others = drawn.springs  # the quarter car's one corner
-        setting = control_setting(spec, responses, index, params, prefix)
-        return replace(drawn, springs=(replace(spring, setting=setting), *others))
+        drawn_springs = list(drawn.springs)
+        for prefix, spec in chosen.items():
+            i = springs[prefix]
+            setting = control_setting(spec, responses, index, params, prefix)
+            drawn_springs[i] = replace(drawn_springs[i], setting=setting)
+        return replace(drawn, springs=tuple(drawn_springs))
 
     def ride_metrics(responses: Any, params: Sequence[Mapping[str, float]], **kw: Any) -> dict:
         out = base_metrics(responses, params, **kw)
-        out.update(control_metrics(prefix, spec, responses, params))
+        for prefix, spec in chosen.items():
+            out.update(control_metrics(prefix, spec, responses, params))
         return st.blank_failed(out, responses.failure)
 
     return replace(
@@ -166,11 +220,11 @@ def control_setting(
     """A design's setting over the run, (nstep,) from 0 to 1: (c - c_min) / (c_max -
     c_min) for a damper (0 where they are equal), |F| / force_limit for an actuator."""
     if spec.active:
-        force = np.abs(responses.control_force_n[index])
+        force = np.abs(getattr(responses, prefix + FORCE)[index])
         return force / params[prefix + "force_limit"]
     c_min, c_max = params[prefix + "c_min"], params[prefix + "c_max"]
     span = c_max - c_min
-    command = responses.control_command[index]
+    command = getattr(responses, prefix + COMMAND)[index]
     return (command - c_min) / span if span > 0 else np.zeros_like(command)
 
 
@@ -184,8 +238,7 @@ def control_metrics(
     power the actuator delivers (positive F v_rel, W) and the mean power dissipated
     (positive -F v_rel, W); the fractions of time at c_min, at c_max (semi-active) and
     at the force limit (active; 0 where they do not apply)."""
-    f, cmd, v = responses.control_force_n, responses.control_command, responses.control_velocity_mps
-    power = f * v
+    f, cmd, power = (getattr(responses, prefix + n) for n in (FORCE, COMMAND, POWER))
     zero = np.zeros(len(f))
 
     def share(bound: str) -> np.ndarray:

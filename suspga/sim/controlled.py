@@ -21,6 +21,7 @@ import itertools
 from collections import deque
 from collections.abc import Mapping, Sequence
 from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
 
 import mujoco
 import mujoco.batch
@@ -31,32 +32,65 @@ from suspga.control.compose import actuator_name
 from suspga.sim.rollout import FULLPHYSICS, BatchSimulator
 
 
-class ControlledSimulator(BatchSimulator):
-    """A :class:`BatchSimulator` whose kind has a controlled corner (``Kind.controls``).
+@dataclass(frozen=True)
+class _Corner:
+    """A controlled corner as the simulator drives it: its controller, the actuator's
+    index, the suspension joint's dof and qpos addresses and its sign (+1: the
+    coordinate is the extension), the bodies either side of it (the body's, the
+    wheel's), and its controller's period and delay in steps."""
 
-    The recorded sensor data carry one more column per car: the command in force
-    during each step (``<prefix>control_command``).
+    prefix: str
+    spec: control.ControlSpec
+    actuator: int
+    dof: int
+    qpos: int
+    sign: float
+    body: int
+    wheel: int
+    joint: int
+    every: int
+    delay: int
+
+
+class ControlledSimulator(BatchSimulator):
+    """A :class:`BatchSimulator` whose kind has controlled corners (``Kind.controls``).
+
+    The recorded sensor data carry one more column per car and controlled corner: the
+    command in force during each step (``<prefix>control_command``).
+
+    What a corner's controller reads: the body's vertical velocity at the corner (the
+    body-side body's point at the suspension joint's anchor) and the wheel's (the
+    wheel-side body's, at the same point), each the z row of its Jacobian at the
+    design's rest times the velocities (exact for the slide-joint quarter cars, the
+    small-angle value for a pitching or rolling body, as the linear models define
+    it); their difference is the joint's extension rate.
     """
 
     def __init__(self, *args, **kwargs):
         super().__init__(*args, **kwargs)
         model = self.model
         dt = model.opt.timestep
-        (self._prefix, self._spec), *_ = self.kind.controls
-        self._every = max(1, round(1.0 / (self._spec.rate_hz * dt)))
-        self._delay = round(self._spec.delay_s / dt)
-        self._actuator = model.actuator(actuator_name(self._prefix)).id
-        corner = next(c for c in self.kind.corners if c.prefix == self._prefix)
-        self._rel_dof = int(model.jnt_dofadr[model.joint(corner.joint).id])
-        self._wheel_dof = int(model.jnt_dofadr[model.joint("wheel_hop").id])
-        self._rel_q = int(model.jnt_qposadr[model.joint(corner.joint).id])
-        self._wheel_q = int(model.jnt_qposadr[model.joint("wheel_hop").id])
-        # the road under the wheel at each step, m (held over the extra step)
+        corners = {c.prefix: c for c in self.kind.corners}
+        self._corners = []
+        for j, (prefix, spec) in enumerate(self.kind.controls):
+            corner = corners[prefix]
+            joint = model.joint(corner.joint).id
+            child = int(model.jnt_bodyid[joint])
+            parent = int(model.body_parentid[child])
+            body, wheel = (child, parent) if corner.sign > 0 else (parent, child)
+            self._corners.append(
+                _Corner(
+                    prefix, spec, model.actuator(actuator_name(prefix)).id,
+                    int(model.jnt_dofadr[joint]), int(model.jnt_qposadr[joint]),
+                    corner.sign, body, wheel, joint,
+                    max(1, round(1.0 / (spec.rate_hz * dt))), round(spec.delay_s / dt),
+                )
+            )  # fmt: skip
+            name = actuator_name(prefix) + "_command"
+            self._slices[name] = slice(model.nsensordata + j, model.nsensordata + j + 1)
+        # the road under the (quarter car's) wheel at each step, m (held over the extra step)
         elevation = self.road.elevation_m
         self._road_m = np.append(elevation, elevation[-1]) - elevation[0]
-        self._command_column = model.nsensordata
-        name = actuator_name(self._prefix) + "_command"
-        self._slices[name] = slice(self._command_column, self._command_column + 1)
 
     def _step_unpacked(
         self,
@@ -70,7 +104,11 @@ class ControlledSimulator(BatchSimulator):
 
     def _unusable(self, designs: Sequence[Mapping[str, float]]) -> list[str | None]:
         """Designs whose controller cannot be built (no LQR gain)."""
-        return control.law_values(self._spec.law, designs, self._prefix)[1]
+        why: list[str | None] = [None] * len(designs)
+        for c in self._corners:
+            for i, w in enumerate(control.law_values(c.spec.law, designs, c.prefix)[1]):
+                why[i] = why[i] or w
+        return why
 
     def _step_packs(
         self,
@@ -119,83 +157,100 @@ class ControlledSimulator(BatchSimulator):
         designs: Sequence[Mapping[str, float]],
     ) -> tuple[np.ndarray, np.ndarray]:
         """:meth:`_step_packs` for one group of packs, on the calling thread: one
-        ``Batch.rollout`` per stretch between the instants the law acts (a sample, a
-        command taking effect), the road's inputs and the held command given per
+        ``Batch.rollout`` per stretch between the instants a law acts (a sample, a
+        command taking effect), the road's inputs and the held commands given per
         step, every step recorded."""
         npack, single, packed = len(packs), self.model, packs[0]
         size = len(designs) // npack
+        ncar = npack * size
         nsens, nq, nv, nu = single.nsensordata, single.nq, single.nv, single.nu
         batch = mujoco.batch.Batch(packed, npack, nthread=1)
         batch.set_models(list(packs))
         qpos, qvel, act = batch.bind("qpos"), batch.bind("qvel"), batch.bind("act")
         scratch = mujoco.MjData(packed)
+        ncorner = len(self._corners)
+        # per car and corner, the z rows of the body's and the wheel's Jacobians (nv,)
+        rows = np.zeros((2, ncorner, ncar, nv))
+        jac = np.zeros((3, packed.nv))
         for p in range(npack):
             mujoco.mj_setState(packs[p], scratch, x0[p], FULLPHYSICS)
             qpos[p], qvel[p] = scratch.qpos, scratch.qvel
             if packed.na:
                 act[p] = scratch.act
+            mujoco.mj_forward(packs[p], scratch)
+            for j, c in enumerate(self._corners):
+                for i in range(size):
+                    anchor = scratch.xanchor[i * single.njnt + c.joint]
+                    for side, body in enumerate((c.body, c.wheel)):
+                        # a pack's bodies: the world, then each car's but the world
+                        body_id = body and 1 + i * (single.nbody - 1) + body - 1
+                        mujoco.mj_jac(packs[p], scratch, jac, None, anchor, body_id)
+                        rows[side, j, p * size + i] = jac[2, i * nv : (i + 1) * nv]
         # every car's entries picked by column, car-major within a pack (designs in order)
         cars = np.arange(size)
 
         def per_car(array: np.ndarray, columns: np.ndarray) -> np.ndarray:
-            return array[..., columns].reshape(npack * size)
+            return array[..., columns].reshape(ncar)
 
-        rel_q, wheel_q = cars * nq + self._rel_q, cars * nq + self._wheel_q
-        rel_v, wheel_v = cars * nv + self._rel_dof, cars * nv + self._wheel_dof
-        command_u = cars * nu + self._actuator
-        lag = int(single.actuator_actadr[self._actuator])  # its force's state, or -1
-        force_act = cars * single.na + lag
-        q0_rel, q0_wheel = per_car(qpos, rel_q), per_car(qpos, wheel_q)
-        law = self._spec.law
-        values, why = control.law_values(law, designs, self._prefix)
-        off = np.array([w is not None for w in why])
+        def car_blocks(array: np.ndarray, width: int) -> np.ndarray:
+            return array[:, : size * width].reshape(ncar, width)
+
+        q0 = car_blocks(np.asarray(qpos), nq).copy()
+        laws = []
+        for c in self._corners:
+            values, why = control.law_values(c.spec.law, designs, c.prefix)
+            lag = int(single.actuator_actadr[c.actuator])  # its force's state, or -1
+            laws.append((values, np.array([w is not None for w in why]), lag))
         dt = single.opt.timestep
         nrecord = self.nrecord
         # the recorded run: states after each step, sensors before it (as mj_step)
         state = np.empty((npack, nrecord, mujoco.mj_stateSize(packed, FULLPHYSICS)))
         sensors = np.empty((npack, nrecord, packed.nsensordata))
-        held = np.empty((npack * size, nrecord))
+        held = np.empty((ncorner, ncar, nrecord))
         # the road's inputs per step, the command columns set per stretch
         inputs = np.zeros((npack, nrecord, packed.nu))
         tyres = [i * nu + t for i in range(size) for t in self._tyre_ids]
         inputs[:, :, tyres] = ctrl[:, :, tyres]
-        samples = range(0, nrecord, self._every)
-        changes = {k + self._delay for k in samples if k + self._delay < nrecord}
-        instants = sorted({*samples, *changes, nrecord})
-        current = control.initial_command(law, values)
-        pending: deque[tuple[int, np.ndarray]] = deque()
-        for k, end in itertools.pairwise(instants):
-            if k % self._every == 0:  # a sample: the state at t_k
-                v_wheel = per_car(qvel, wheel_v)
-                v_body = v_wheel + per_car(qvel, rel_v)
-                if k == 0:
-                    a_body = np.zeros_like(v_body)
-                else:  # the mean over the last step: from the state at t_{k-1}
-                    before = x0 if k == 1 else state[:, k - 2]
-                    v_before = before[:, 1 + packed.nq : 1 + packed.nq + packed.nv]
-                    v_body_before = per_car(v_before, wheel_v) + per_car(v_before, rel_v)
-                    a_body = (v_body - v_body_before) / dt
-                sensed = control.Sensed(
-                    v_body=v_body,
-                    v_wheel=v_wheel,
-                    a_body=a_body,
-                    travel=per_car(qpos, rel_q) - q0_rel,
-                    tire_deflection=per_car(qpos, wheel_q) - q0_wheel - self._road_m[k],
-                    actuator_force=per_car(act, force_act) if lag >= 0 else current,
-                )
-                wanted = np.where(off, 0.0, control.command(law, values, sensed))
-                pending.append((k + self._delay, wanted))
-            while pending and pending[0][0] <= k:
-                current = pending.popleft()[1]
-            inputs[:, k:end, command_u] = current.reshape(npack, 1, size)
-            held[:, k:end] = current[:, None]
-            run = batch.rollout(
-                end - k,
-                inputs[:, k:end],
-                record=(FULLPHYSICS, "sensordata"),
-            )
+        instants = {nrecord}
+        for c in self._corners:
+            samples = range(0, nrecord, c.every)
+            instants |= {*samples, *(k + c.delay for k in samples if k + c.delay < nrecord)}
+        current = [control.initial_command(c.spec.law, v) for c, (v, _, _) in zip(
+            self._corners, laws, strict=True)]  # fmt: skip
+        pending: list[deque[tuple[int, np.ndarray]]] = [deque() for _ in self._corners]
+        for k, end in itertools.pairwise(sorted(instants)):
+            velocities = car_blocks(np.asarray(qvel), nv)
+            for j, (c, (values, off, lag)) in enumerate(zip(self._corners, laws, strict=True)):
+                if k % c.every == 0:  # a sample: the state at t_k
+                    v_body = np.einsum("ij,ij->i", rows[0, j], velocities)
+                    v_wheel = np.einsum("ij,ij->i", rows[1, j], velocities)
+                    if k == 0:
+                        a_body = np.zeros(ncar)
+                    else:  # the mean over the last step: from the state at t_{k-1}
+                        before = x0 if k == 1 else state[:, k - 2]
+                        v_before = car_blocks(before[:, 1 + packed.nq :], nv)
+                        a_body = (v_body - np.einsum("ij,ij->i", rows[0, j], v_before)) / dt
+                    moved = car_blocks(np.asarray(qpos), nq) - q0
+                    sensed = control.Sensed(
+                        v_body=v_body,
+                        v_wheel=v_wheel,
+                        a_body=a_body,
+                        travel=c.sign * moved[:, c.qpos],
+                        tire_deflection=np.einsum("ij,ij->i", rows[1, j], moved)
+                        - self._road_m[k],
+                        actuator_force=per_car(act, cars * single.na + lag)
+                        if lag >= 0
+                        else current[j],
+                    )
+                    wanted = np.where(off, 0.0, control.command(c.spec.law, values, sensed))
+                    pending[j].append((k + c.delay, wanted))
+                while pending[j] and pending[j][0][0] <= k:
+                    current[j] = pending[j].popleft()[1]
+                inputs[:, k:end, cars * nu + c.actuator] = current[j].reshape(npack, 1, size)
+                held[j, :, k:end] = current[j][:, None]
+            run = batch.rollout(end - k, inputs[:, k:end], record=(FULLPHYSICS, "sensordata"))
             state[:, k:end], sensors[:, k:end] = run[FULLPHYSICS], run["sensordata"]
-        out = np.empty((npack, nrecord, size, nsens + 1))
+        out = np.empty((npack, nrecord, size, nsens + ncorner))
         out[..., :nsens] = sensors.reshape(npack, nrecord, size, nsens)
-        out[..., nsens] = held.reshape(npack, size, nrecord).transpose(0, 2, 1)
-        return state, out.reshape(npack, nrecord, size * (nsens + 1))
+        out[..., nsens:] = held.reshape(ncorner, npack, size, nrecord).transpose(1, 3, 2, 0)
+        return state, out.reshape(npack, nrecord, size * (nsens + ncorner))

@@ -105,7 +105,7 @@ def vehicle_spec(scen: Scenario) -> mujoco.MjSpec:
         )
     for prefix, chosen in scen.kind.controls:
         corner = next(c for c in scen.kind.corners if c.prefix == prefix)
-        control.add_to_spec(model_spec, corner.joint, prefix, chosen, scen.parameters())
+        control.add_to_spec(model_spec, corner, prefix, chosen, scen.parameters())
     return model_spec
 
 

@@ -41,9 +41,16 @@ ALL_UNITS |= {
     for c in k.corners
     for name, unit in components.METRICS.items()
 }
-# a controller's numbers and metrics (``suspga.control``), on the kinds that take one
+# a controller's numbers and metrics (``suspga.control``), on every corner of every kind
 ALL_PARAMETERS |= {
-    name: Parameter(name, name, unit, description, None)
+    c.prefix + name: Parameter(c.prefix + name, c.prefix + name, unit, description, None)
+    for k in KINDS.values()
+    for c in k.corners
     for name, (unit, description) in control_laws.CONTROL_PARAMETERS.items()
 }
-ALL_UNITS |= dict(control_laws.METRICS)
+ALL_UNITS |= {
+    c.prefix + name: unit
+    for k in KINDS.values()
+    for c in k.corners
+    for name, unit in control_laws.METRICS.items()
+}

@@ -95,9 +95,6 @@ class QuarterCarResponses(BatchRows):
         spring_force_n, stop_force_n: with nonlinear components, the spring's force
             (N, up on the body, static load included) and the stops' (N, + = up),
             from the travel and the design (``Kind.derive``), else None.
-        control_force_n, control_command, control_velocity_mps: with a controller
-            (``suspga.control``), its actuator's force (N, + = extension), its command
-            (N.s/m or N) and the suspension's extension rate (m/s), else None.
     """
 
     time_s: np.ndarray
@@ -114,17 +111,6 @@ class QuarterCarResponses(BatchRows):
     damper_force_n: np.ndarray | None = None
     spring_force_n: np.ndarray | None = None
     stop_force_n: np.ndarray | None = None
-    control_force_n: np.ndarray | None = None
-    control_command: np.ndarray | None = None
-    control_velocity_mps: np.ndarray | None = None
-
-    @property
-    def control_power_w(self) -> np.ndarray | None:
-        """The controlled element's power, F v_rel (W, + = delivered to the car: an
-        actuator working; - = dissipated), (n, nstep); None without a controller."""
-        if self.control_force_n is None:
-            return None
-        return self.control_force_n * self.control_velocity_mps
 
 
 def extract(r: Readout) -> QuarterCarResponses:

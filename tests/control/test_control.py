@@ -4,6 +4,7 @@ between controller samples (five designs per law), determinism, and bad input.""
 from __future__ import annotations
 
 import copy
+import json
 from pathlib import Path
 
 import numpy as np
@@ -349,3 +350,45 @@ def test_a_controlled_run_logs_its_force_command_and_power_by_their_laws(law, tm
         assert np.all(power <= 1e-9)
     assert_png(tmp_path / "report" / "control_power.png")
     assert_layout_fits(log, tmp_path / "layout.json", ["--for", str(log)])
+
+
+TRADEOFF = ("passive", "on_off", "lqr")
+
+
+def test_the_tradeoff_studies_draw_their_fronts_on_one_figure(tmp_path):
+    """The three shipped trade-off studies, cut short, each logged; the report of one
+    against the others draws them all on tradeoff.png, each law named."""
+    from suspga import report
+    from tests.conftest import assert_png, write_scenario
+
+    logs = []
+    for name in TRADEOFF:
+        data = yaml.safe_load(
+            (ROOT / "scenarios" / f"quarter_car_tradeoff_{name}.yaml").read_text()
+        )
+        data["road"]["length"] = 12.0
+        data["nsga2"].update(population=8, generations=1)
+        path = write_scenario(tmp_path, data, f"{name}.yaml")
+        logs.append(tmp_path / f"{name}.mcap")
+        status, _, err = run_cli(["optimize", str(path), "--log", str(logs[-1]), "--quiet"])
+        assert status == 0, err
+    status, out, err = run_cli(
+        ["report", str(logs[0]), "--against", *map(str, logs[1:]), "--out",
+         str(tmp_path / "rep"), "--json"]
+    )  # fmt: skip
+    assert status == 0, err
+    assert str(tmp_path / "rep" / "tradeoff.png") in json.loads(out)["figures"]
+    assert_png(tmp_path / "rep" / "tradeoff.png")
+    labels = [report.suspension_label(suspga.read_log(log)) for log in logs]
+    assert [label.split()[0] for label in labels] == ["passive", "on_off_skyhook", "lqr"]
+    # the front of a log: no feasible design of it beats a front point in both
+    record = suspga.read_log(logs[1])
+    designs = report.feasible_designs(record)
+    pts = np.array([[d["metrics"]["rms_susp_travel"], d["metrics"]["wk_rms_body_accel"]]
+                    for d in designs])  # fmt: skip
+    for i in report.non_dominated(pts):
+        assert not np.any(np.all(pts < pts[i], axis=1))
+    # bad input: a log that is not there, the log itself
+    for against, key in ((tmp_path / "gone.mcap", "gone.mcap"), (logs[0], "--against")):
+        status, _, err = run_cli(["report", str(logs[0]), "--against", str(against)])
+        assert status == 2 and err.count("\n") == 1 and key in err, err

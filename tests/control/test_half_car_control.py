@@ -1,0 +1,143 @@
+"""Controlled half cars: a controller per axle, MuJoCo against the exact linear
+reference between controller samples (five designs per pair of laws), and bad input.
+
+The reference is the small-angle half car; MuJoCo's is a rigid body whose wheels ride
+with its pitch, 0.1-0.3 % apart in the passive case. Continuous laws keep that gap; a
+switching law (on-off skyhook, ADD) turns it into different decisions near its
+switching condition, so the half car's reference test holds the continuous ones (the
+quarter car's holds every law to its linear reference, which MuJoCo matches)."""
+
+from __future__ import annotations
+
+import copy
+
+import numpy as np
+import pytest
+
+import suspga
+from suspga.reference.controlled import metric_errors, scenario_metrics
+from tests.conftest import ROOT, half_mapping, run_cli, write_scenario
+
+TOL = 0.005
+NUMBERS = {
+    "skyhook": {"c_min": 300.0, "c_max": 6000.0, "c_sky": 4000.0},
+    "groundhook": {"c_min": 300.0, "c_max": 6000.0, "c_ground": 3000.0},
+    "hybrid": {"c_min": 300.0, "c_max": 6000.0, "c_sky": 4000.0, "c_ground": 3000.0, "alpha": 0.5},
+    "skyhook_active": {"c_sky": 3000.0, "force_limit": 1500.0, "bandwidth_hz": 10.0},
+}
+
+
+def scenario(front: str, rear: str) -> dict:
+    data = half_mapping()
+    data["road"] = {"kind": "iso8608", "class": "C", "length": 30.0, "spacing": 0.05, "seed": 3}
+    data["simulation"] = {"timestep": 0.0002, "integrator": "rk4"}
+    data["vehicle"]["front_control"] = {"law": front, "rate_hz": 500.0, **NUMBERS[front]}
+    data["vehicle"]["rear_control"] = {"law": rear, "rate_hz": 500.0, **NUMBERS[rear]}
+    gene = "front_c_sky" if "c_sky" in NUMBERS[front] else "front_c_max"
+    data["design"] = {"ks_f": [15000, 80000], "ks_r": [15000, 80000], gene: [1000, 6000]}
+    return data
+
+
+@pytest.mark.parametrize(
+    ("front", "rear"), [("skyhook", "groundhook"), ("hybrid", "skyhook_active")]
+)
+def test_each_axle_law_matches_the_exact_reference_for_five_designs(front, rear):
+    scen = suspga.load(scenario(front, rear))
+    assert [p for p, _ in scen.kind.controls] == ["front_", "rear_"]
+    rng = np.random.default_rng(8)
+    designs = [
+        {g.name: float(g.low + (g.high - g.low) * u) for g, u in zip(scen.genes, row, strict=True)}
+        for row in rng.random((5, len(scen.genes)))
+    ]
+    worst = {}
+    for design, sim in zip(designs, suspga.simulate(scen, designs), strict=True):
+        assert sim.failure is None
+        for name, error in metric_errors(sim.metrics, scenario_metrics(scen, design)).items():
+            worst[name] = max(worst.get(name, 0.0), error)
+    assert {"front_rms_control_force", "rear_rms_control_force"} <= set(worst)
+    bad = {k: v for k, v in worst.items() if v > TOL}
+    assert not bad, bad
+
+
+def test_the_logged_axle_forces_follow_their_laws(tmp_path):
+    data = scenario("skyhook", "skyhook_active")
+    data["road"]["length"] = 10.0
+    data["ga"] = {"population": 6, "generations": 1, "seed": 2}
+    path = write_scenario(tmp_path, data)
+    log = tmp_path / "run.mcap"
+    status, _, err = run_cli(["optimize", str(path), "--log", str(log), "--quiet"])
+    assert status == 0, err
+    best = {k: np.asarray(v) for k, v in suspga.read_log(log).responses["best"].items()}
+    force, command = best["front_control_force"], best["front_control_command"]
+    np.testing.assert_allclose(force, -command * best["front_control_velocity"], atol=1e-6)
+    limit = NUMBERS["skyhook_active"]["force_limit"]
+    assert np.abs(best["rear_control_force"]).max() <= limit * (1 + 1e-9)
+    # the logged rate is the extension's: it rises where the logged travel does
+    travel, rate = best["front_travel"], best["front_control_velocity"]
+    assert np.corrcoef(np.diff(travel), rate[1:] + rate[:-1])[0, 1] > 0.99
+
+
+BAD = {
+    "lqr on an axle": (
+        lambda d: d["vehicle"]["front_control"].update(
+            law="lqr",
+            weights={"body_accel": 1.0, "travel": 1e4, "tire_load": 1e-6, "force": 1e-6},
+            force_limit=3000.0,
+        ),
+        "front_control.law",
+    ),
+    "a nonlinear damper on a controlled axle": (
+        lambda d: d["vehicle"].update(
+            front_damper={
+                "kind": "bilinear",
+                "bump_low": 1000.0,
+                "bump_high": 500.0,
+                "rebound_low": 2000.0,
+                "rebound_high": 900.0,
+                "knee": 0.1,
+            }
+        ),
+        "vehicle.front_damper",
+    ),
+    "a cs gene beside an axle controller": (
+        lambda d: d["design"].update(cs_f=[500, 900]),
+        "design.cs_f",
+    ),
+    "c_min above c_max on the rear": (
+        lambda d: d["vehicle"]["rear_control"].update(c_min=7000.0),
+        "rear_control.c_min",
+    ),
+    "a controller on the full car": (
+        lambda d: d["vehicle"].update(model="full_car"),
+        "vehicle.",
+    ),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD))
+def test_bad_axle_control_input_is_one_line_and_exit_2(case, tmp_path):
+    change, key = BAD[case]
+    data = copy.deepcopy(scenario("skyhook", "groundhook"))
+    change(data)
+    path = write_scenario(tmp_path, data, "s.yaml")
+    status, out, err = run_cli(["simulate", str(path)])
+    assert status == 2, (case, out, err)
+    assert err.startswith("suspga: error: ") and err.count("\n") == 1, err
+    assert str(path) in err and key in err, (case, err)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.yaml"]
+
+
+def test_the_shipped_semi_active_half_car_holds_its_reference_at_its_timestep():
+    scen = suspga.load(ROOT / "scenarios" / "half_car_semi_active.yaml")
+    assert [p for p, _ in scen.kind.controls] == ["front_", "rear_"]
+    scen = suspga.edit(scen, {"road.length": 40.0})  # its car, law and timestep
+    rng = np.random.default_rng(8)
+    designs = [
+        {g.name: float(g.low + (g.high - g.low) * u) for g, u in zip(scen.genes, row, strict=True)}
+        for row in rng.random((5, len(scen.genes)))
+    ]
+    for design, sim in zip(designs, suspga.simulate(scen, designs), strict=True):
+        assert sim.failure is None and np.isfinite(sim.objective)
+        errors = metric_errors(sim.metrics, scenario_metrics(scen, design))
+        bad = {k: v for k, v in errors.items() if v > TOL}
+        assert not bad, bad
