@@ -72,9 +72,7 @@ def _read_one(
     r = Reader(veh.raw(key), veh.file, veh.sub(key), KEYS)
     law = r.choice("law", LAWS)
     if law == "lqr" and kind.name != "quarter_car":
-        raise r.error(
-            "law", f"lqr solves the quarter car's gain; not available on the {kind.name}"
-        )
+        raise r.error("law", f"lqr solves the quarter car's gain; not available on the {kind.name}")
     rate = r.number("rate_hz", positive=True)
     delay = r.number("delay_s", 0.0, minimum=0.0)
     used = parameter_names(law)

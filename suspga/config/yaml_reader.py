@@ -42,18 +42,15 @@ class _StrictLoader(yaml.SafeLoader):
 
 
 # YAML 1.2's floats: PyYAML (YAML 1.1) reads 1e4 and 1.0e-6 as strings, wanting 1.0e+4
-_StrictLoader.add_implicit_resolver(
-    "tag:yaml.org,2002:float",
-    re.compile(
-        r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
-        |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
-        |[-+]?\.[0-9_]+(?:[eE][-+]?[0-9]+)?
-        |[-+]?\.(?:inf|Inf|INF)
-        |\.(?:nan|NaN|NAN))$""",
-        re.X,
-    ),
-    list("-+0123456789."),
+YAML12_FLOAT = re.compile(
+    r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
+    |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
+    |[-+]?\.[0-9_]+(?:[eE][-+]?[0-9]+)?
+    |[-+]?\.(?:inf|Inf|INF)
+    |\.(?:nan|NaN|NAN))$""",
+    re.X,
 )
+_StrictLoader.add_implicit_resolver("tag:yaml.org,2002:float", YAML12_FLOAT, list("-+0123456789."))
 
 
 def safe_load(text: str) -> Any:
@@ -168,6 +165,8 @@ def describe(value: Any) -> str:
 def number(
     value: Any, reader: Reader, key: str, *, positive: bool = False, minimum: float | None = None
 ) -> float:
+    if isinstance(value, str) and YAML12_FLOAT.match(value):
+        value = float(value.replace("_", ""))  # 1.0e4 from a YAML 1.1 reader (a mapping)
     if isinstance(value, bool) or not isinstance(value, int | float):
         raise reader.error(key, f"must be a number, got {describe(value)} {value!r}"[:120])
     value = float(value)

@@ -298,7 +298,7 @@ def half_car(
     corners = [ControlledCorner(prefix, spec, *bodies[prefix]) for prefix, spec in controls]
     r = run(m, c, k, tyres, corners, params, road, speed_mps, time_s)
     q, v, acc = r["q"], r["v"], r["acc"]
-    z, th, zf, zr = q.T
+    zf, zr = q[:, 2], q[:, 3]
     tyre_f = tyres[0].kt * (r["zg"][:, 0] - zf) + tyres[0].ct * (r["zgd"][:, 0] - v[:, 2])
     tyre_r = tyres[1].kt * (r["zg"][:, 1] - zr) + tyres[1].ct * (r["zgd"][:, 1] - v[:, 3])
     length = a + b
@@ -306,27 +306,13 @@ def half_car(
         (params["ms"] * b / length + params["mus_f"]) * GRAVITY_MPS2,
         (params["ms"] * a / length + params["mus_r"]) * GRAVITY_MPS2,
     ]])  # fmt: skip
-    passive = hc.HalfCarResponses(
-        time_s=np.asarray(time_s),
-        timestep_s=float(time_s[1] - time_s[0]),
-        heave_m=z[None],
-        pitch_rad=th[None],
-        heave_accel_mps2=acc[None, :, 0],
-        pitch_accel_radps2=acc[None, :, 1],
-        seat_accel_mps2=(acc[:, 0] - params["xs"] * acc[:, 1])[None],
-        front_wheel_disp_m=zf[None],
-        rear_wheel_disp_m=zr[None],
-        front_travel_m=(z - a * th - zf)[None],
-        rear_travel_m=(z + b * th - zr)[None],
-        front_tire_force_n=tyre_f[None],
-        rear_tire_force_n=tyre_r[None],
-        static_tire_force_n=static,
-        failure=(None,),
+    passive = hc.one_design(
+        params, time_s, q, acc, np.column_stack([tyre_f, tyre_r]) + static, static,
         front_susp_velocity_mps=(v[:, 0] - a * v[:, 1] - v[:, 2])[None],
         rear_susp_velocity_mps=(v[:, 0] + b * v[:, 1] - v[:, 3])[None],
         front_tire_load_n=(tyre_f + static[0, 0])[None],
         rear_tire_load_n=(tyre_r + static[0, 1])[None],
-    )
+    )  # fmt: skip
     return with_controls(
         passive,
         {

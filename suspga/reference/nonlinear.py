@@ -380,7 +380,7 @@ def half_car(
         ``HalfCarResponses`` at ``time_s``, with every axle's velocity, tyre load and
         damper force.
     """
-    from suspga.vehicles.half_car import HalfCarResponses  # the kind's own record
+    from suspga.vehicles.half_car import one_design  # the kind's own record
 
     g = GRAVITY_MPS2
     ms, iy, a, b = params["ms"], params["iy"], params["a"], params["b"]
@@ -458,9 +458,6 @@ def half_car(
         (ff, tf, _), (fr, tr, _) = forces(float(t), y[k])
         acc[k] = ((ff + fr) / ms - g, (axles[0]["arm"] * ff + axles[1]["arm"] * fr) / iy)
         load[k] = (tf, tr)
-    z, th, zf, zr = y[:, 0], y[:, 1], y[:, 2], y[:, 3]
-    ef = z - a * th - zf
-    er = z + b * th - zr
     evf = y[:, 4] - a * y[:, 5] - y[:, 6]
     evr = y[:, 4] + b * y[:, 5] - y[:, 7]
     static = np.array([[axles[0]["W"], axles[1]["W"]]])
@@ -473,24 +470,7 @@ def half_car(
         extra[f"{axle}_susp_velocity_mps"] = ev[None]
         extra[f"{axle}_tire_load_n"] = tl[None]
         extra[f"{axle}_damper_force_n"] = np.array([ax["damper"](float(x)) for x in ev])[None]
-    return HalfCarResponses(
-        time_s=np.asarray(time_s),
-        timestep_s=float(time_s[1] - time_s[0]),
-        heave_m=z[None],
-        pitch_rad=th[None],
-        heave_accel_mps2=acc[None, :, 0],
-        pitch_accel_radps2=acc[None, :, 1],
-        seat_accel_mps2=(acc[:, 0] - params["xs"] * acc[:, 1])[None],
-        front_wheel_disp_m=zf[None],
-        rear_wheel_disp_m=zr[None],
-        front_travel_m=ef[None],
-        rear_travel_m=er[None],
-        front_tire_force_n=(load[:, 0] - static[0, 0])[None],
-        rear_tire_force_n=(load[:, 1] - static[0, 1])[None],
-        static_tire_force_n=static,
-        failure=(None,),
-        **extra,
-    )
+    return one_design(params, time_s, y[:, :4], acc, load, static, **extra)
 
 
 def full_car(

@@ -236,8 +236,7 @@ class ControlledSimulator(BatchSimulator):
                         v_wheel=v_wheel,
                         a_body=a_body,
                         travel=c.sign * moved[:, c.qpos],
-                        tire_deflection=np.einsum("ij,ij->i", rows[1, j], moved)
-                        - self._road_m[k],
+                        tire_deflection=np.einsum("ij,ij->i", rows[1, j], moved) - self._road_m[k],
                         actuator_force=per_car(act, cars * single.na + lag)
                         if lag >= 0
                         else current[j],

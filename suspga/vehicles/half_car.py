@@ -170,6 +170,40 @@ class HalfCarResponses(BatchRows):
     rear_stop_force_n: np.ndarray | None = None
 
 
+def one_design(
+    params: Mapping[str, float],
+    time_s: np.ndarray,
+    q: np.ndarray,
+    acc: np.ndarray,
+    tyre_load: np.ndarray,
+    static: np.ndarray,
+    **extra: np.ndarray,
+) -> HalfCarResponses:
+    """One design's responses from a reference's coordinates (nstep, 4: z, theta, zf,
+    zr), heave and pitch accelerations (nstep, 2), total tyre loads (nstep, 2, N) and
+    static loads (1, 2, N); ``extra``: further fields, (1, nstep) each."""
+    z, th, zf, zr = q.T
+    a, b = params["a"], params["b"]
+    return HalfCarResponses(
+        time_s=np.asarray(time_s),
+        timestep_s=float(time_s[1] - time_s[0]),
+        heave_m=z[None],
+        pitch_rad=th[None],
+        heave_accel_mps2=acc[None, :, 0],
+        pitch_accel_radps2=acc[None, :, 1],
+        seat_accel_mps2=(acc[:, 0] - params["xs"] * acc[:, 1])[None],
+        front_wheel_disp_m=zf[None],
+        rear_wheel_disp_m=zr[None],
+        front_travel_m=(z - a * th - zf)[None],
+        rear_travel_m=(z + b * th - zr)[None],
+        front_tire_force_n=(tyre_load[:, 0] - static[0, 0])[None],
+        rear_tire_force_n=(tyre_load[:, 1] - static[0, 1])[None],
+        static_tire_force_n=static,
+        failure=(None,),
+        **extra,
+    )
+
+
 def extract(r: Readout) -> HalfCarResponses:
     """Responses from the MJCF's sensors."""
     static = r.static_force_n

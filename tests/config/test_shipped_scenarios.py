@@ -36,15 +36,11 @@ def test_shipped_scenario_agrees_with_the_exact_reference(path):
 
 
 def _worst_against_controlled(scen) -> dict[str, float]:
-    """Relative errors of the midpoint design against ``reference.controlled`` (shares
-    of time: absolute, a fraction of the run)."""
+    """The midpoint design's errors against ``reference.controlled`` (as
+    ``metric_errors`` measures them: shares of time as a fraction of the run, powers
+    over the corner's power flow)."""
     import suspga
-    from suspga.reference.controlled import scenario_metrics
+    from suspga.reference.controlled import metric_errors, scenario_metrics
 
     [sim] = suspga.simulate(scen, [{}])
-    worst = {}
-    for name, ref in scenario_metrics(scen, {}).items():
-        got = sim.metrics[name]
-        absolute = name.startswith("time_at") or ref == 0.0
-        worst[name] = abs(got - ref) if absolute else abs(got - ref) / abs(ref)
-    return worst
+    return metric_errors(sim.metrics, scenario_metrics(scen, {}))
