@@ -1,13 +1,13 @@
 """Every control law against its exact reference, per integrator and timestep (a
-benchmark: the test holds the shipped setting, this finds the largest step that holds).
+benchmark: the test holds the shipped setting, this finds the steps that hold).
 
 The test's cases (tests/control/test_control.py: 1.5 s of an ISO 8608 class C road at
 20 m/s, the controller at 500 Hz, five random designs per law), simulated with each
 integrator and timestep that divides the 2 ms controller period, each against the
 exact reference on the same grid (suspga.reference.controlled). Per law and step: the
 worst error over every metric of the five designs (``metric_errors``: relative, shares
-of time as a fraction of the run, powers over the power flow); per law the largest
-step within 0.5 %.
+of time as a fraction of the run, powers over the power flow); per law the steps that
+hold 0.5 %.
 
 Run: python benchmarks/bench_control_accuracy.py [--docs]
 """
@@ -63,23 +63,15 @@ def main() -> None:
     )
     columns = [f"{i[:4]} {dt * 1e3:g}" for i, dt in SETTINGS]
     out.print("worst metric error of five designs, %, per integrator and timestep (ms)")
-    out.print(f"{'law':<16}" + "".join(f"{c:>10}" for c in columns) + "   largest within 0.5 %")
+    out.print(f"{'law':<16}" + "".join(f"{c:>10}" for c in columns) + "   steps within 0.5 % (ms)")
     for law in sorted(LAWS):
         errors = [worst(law, i, dt) for i, dt in SETTINGS]
-        # per integrator the largest step up to which every step holds (ascending)
-        largest: dict[str, float | None] = {}
-        failed: set[str] = set()
+        # per integrator the steps that hold (a switching law's error is not monotone)
+        held: dict[str, list[str]] = {i: [] for i, _ in SETTINGS}
         for (i, dt), (e, _) in zip(SETTINGS, errors, strict=True):
-            if i in failed:
-                continue
             if e <= WITHIN:
-                largest[i] = dt
-            else:
-                failed.add(i)
-                largest.setdefault(i, None)
-        shown = ", ".join(
-            f"{i} {dt * 1e3:g} ms" if dt else f"{i} none" for i, dt in largest.items()
-        )
+                held[i].append(f"{dt * 1e3:g}")
+        shown = "; ".join(f"{i} {' '.join(v) or '-'}" for i, v in held.items())
         out.print(f"{law:<16}" + "".join(f"{100 * e:>10.3f}" for e, _ in errors) + f"   {shown}")
     out.write_docs(args.docs)
 

@@ -30,6 +30,9 @@ design:
   ks: [15000, 40000]          # N/m
   weight_travel: [1.0e3, 1.0e5]        # 1/m^2: from comfort first to travel first
   weight_tire_load: [1.0e-7, 1.0e-5]   # 1/N^2
+objective:                    # the single-objective optimum marked on the front
+  kind: metric
+  metric: wk_rms_body_accel
 algorithm: nsga2
 objectives: [wk_rms_body_accel, rms_susp_travel]
 constraints:

@@ -29,6 +29,9 @@ design:
   ks: [15000, 40000]          # N/m
   c_min: [200, 1500]          # N.s/m
   c_max: [1500, 9000]         # N.s/m
+objective:                    # the single-objective optimum marked on the front
+  kind: metric
+  metric: wk_rms_body_accel
 algorithm: nsga2
 objectives: [wk_rms_body_accel, rms_susp_travel]
 constraints:

@@ -27,6 +27,9 @@ simulation:
 design:
   ks: [15000, 40000]          # N/m
   cs: [200, 9000]             # N.s/m
+objective:                    # the single-objective optimum marked on the front
+  kind: metric
+  metric: wk_rms_body_accel
 algorithm: nsga2
 objectives: [wk_rms_body_accel, rms_susp_travel]
 constraints:

@@ -121,10 +121,11 @@ def front_table(
         return
     genes, objectives = list(front[0]["design"]), list(front[0]["objectives"])
     width = max(len(o) for o in objectives) + 2
+    gene_width = {n: max(12, len(n) + 2) for n in genes}
 
     def row(point: Mapping) -> str:
         return (
-            "".join(f"{point['design'][n]:>12.6g}" for n in genes)
+            "".join(f"{point['design'][n]:>{gene_width[n]}.6g}" for n in genes)
             + "".join(f"{point['objectives'][o]:>{width}.6g}" for o in objectives)
             + "\n"
         )
@@ -133,7 +134,7 @@ def front_table(
     note = "" if len(shown) == len(front) else f"; {len(shown)} shown, --json for all"
     out.write(
         f"\nPareto front ({len(front)} designs{note})\n"
-        + "".join(f"{n:>12}" for n in genes)
+        + "".join(f"{n:>{gene_width[n]}}" for n in genes)
         + "".join(f"{o:>{width}}" for o in objectives)
         + "\n"
     )
