@@ -163,12 +163,12 @@ def _compose(kind: Any, chosen: dict[str, ControlSpec]) -> Any:
         ]
         plots += [
             Plot(name + "_force", f"{where}controlled force (N, + = extension)".capitalize(),
-                 (name + "_force",), group="Control"),
+                 (name + "_force",), group=f"{where}control".capitalize()),
             Plot(name + "_command", f"{where}commanded {what} ({unit})".capitalize(),
-                 (name + "_command",), group="Control"),
+                 (name + "_command",), group=f"{where}control".capitalize()),
             Plot(name + "_power",
                  f"{where}controlled power (W, + = delivered, - = dissipated)".capitalize(),
-                 (name + "_power",), group="Control"),
+                 (name + "_power",), group=f"{where}control".capitalize()),
         ]  # fmt: skip
     base_extract, base_metrics, base_rig = kind.extract, kind.ride_metrics, kind.rig
     springs = {c.prefix: c.index for c in kind.corners}

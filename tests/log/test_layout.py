@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import pytest
 
+from suspga.control import ControlSpec
+from suspga.control import compose as control
 from suspga.log import layout as foxglove_layout
 from suspga.vehicles import KINDS
 from suspga.vehicles.components import CornerSpec, compose
@@ -56,17 +58,29 @@ def nonlinear(kind):
     return compose(kind, tuple((c.prefix, spec) for c in kind.corners))
 
 
+def controlled(kind):
+    """The kind with a controller on every corner (the kinds that take one)."""
+    spec = ControlSpec("skyhook", 500.0)
+    return control.compose(kind, tuple((c.prefix, spec) for c in kind.corners))
+
+
+CONTROLLED = ("quarter_car", "half_car")
 CASES = [
-    (name, algorithm, with_components)
+    (name, algorithm, parts)
     for name in sorted(KINDS)
     for algorithm in ("ga", "nsga2")
-    for with_components in (False, True)
+    for parts in ("passive", "components", *(("control",) if name in CONTROLLED else ()))
 ]
 
 
-@pytest.mark.parametrize(("name", "algorithm", "components"), CASES)
-def test_every_plot_shows_its_whole_legend_beside_its_traces(name, algorithm, components):
-    kind = nonlinear(KINDS[name]) if components else KINDS[name]
+def kind_with(name: str, parts: str):
+    kind = KINDS[name]
+    return {"passive": kind, "components": nonlinear(kind), "control": controlled(kind)}[parts]
+
+
+@pytest.mark.parametrize(("name", "algorithm", "parts"), CASES)
+def test_every_plot_shows_its_whole_legend_beside_its_traces(name, algorithm, parts):
+    kind = kind_with(name, parts)
     genes = {"harder": {"ks": 120000.0, "cs": 80000.0}, "softer": {"ks": 40000.0, "cs": 5000.0}}
     layout = foxglove_layout.build_layout(kind, algorithm, genes, ("wk_rms_seat_accel", "x"))
     placed = screen(layout)
@@ -92,9 +106,12 @@ def test_every_plot_shows_its_whole_legend_beside_its_traces(name, algorithm, co
         assert rows >= len(series), f"{panel_id}: legend shows {rows} of {len(series)}"
 
 
-@pytest.mark.parametrize("name", sorted(KINDS))
-def test_tabs_group_the_plots_and_hold_every_one_once(name):
-    kind = nonlinear(KINDS[name])
+@pytest.mark.parametrize(
+    ("name", "parts"),
+    [(n, "components") for n in sorted(KINDS)] + [(n, "control") for n in CONTROLLED],
+)
+def test_tabs_group_the_plots_and_hold_every_one_once(name, parts):
+    kind = kind_with(name, parts)
     layout = foxglove_layout.build_layout(kind, "ga")
     tabs = layout["configById"]["Tab!responses"]["tabs"]
     held = []
