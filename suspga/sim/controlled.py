@@ -1,7 +1,8 @@
-"""Rollouts with a controller in the loop: ``mujoco.batch.Batch`` steps the packs of a
-chunk (GIL released; a group of packs per thread, each with its own loop), and between
-steps one vectorised NumPy call of the control law sets the command of every car of
-every pack of the group at each controller sample.
+"""Rollouts with controllers in the loop: ``mujoco.batch.Batch`` runs the packs of a
+chunk (a group of packs per thread, each with its own loop; GIL released), one
+``Batch.rollout`` per stretch between the instants a law acts, and at each controller
+sample one vectorised NumPy call of each corner's law sets the command of every car of
+the group.
 
 Everything else is the passive simulator's (:class:`~suspga.sim.rollout.BatchSimulator`):
 the parameters written by name, each design from its static equilibrium, the cars
