@@ -435,3 +435,24 @@ def replay_factor(static) -> int:
             if text.text.startswith("vertical motion x"):
                 return int(text.text.removeprefix("vertical motion x"))
     return 1
+
+
+def worst_against_controlled(scen: Scenario, count: int = 5, seed: int = 8) -> dict[str, float]:
+    """The worst error of each metric over ``count`` random designs of a controlled
+    scenario (genes uniform in their bounds), MuJoCo against the exact controlled
+    reference, as ``metric_errors`` measures them; every rollout must succeed."""
+    import suspga
+    from suspga.reference.controlled import metric_errors, scenario_metrics
+
+    rng = np.random.default_rng(seed)
+    designs = [
+        {g.name: float(g.low + (g.high - g.low) * u) for g, u in zip(scen.genes, row, strict=True)}
+        for row in rng.random((count, len(scen.genes)))
+    ]
+    worst: dict[str, float] = {}
+    for design, sim in zip(designs, suspga.simulate(scen, designs), strict=True):
+        assert sim.failure is None, sim.failure
+        assert np.isfinite(sim.objective)
+        for name, error in metric_errors(sim.metrics, scenario_metrics(scen, design)).items():
+            worst[name] = max(worst.get(name, 0.0), error)
+    return worst

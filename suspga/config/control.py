@@ -24,7 +24,8 @@ from suspga.errors import InputError
 
 # the lqr weights nest under ``weights:`` (their genes are ``weight_<name>``)
 KEYS = {"law", "rate_hz", "delay_s", "weights"} | (set(CONTROL_PARAMETERS) - set(WEIGHTS.values()))
-CONTROLLED_KINDS = ("quarter_car", "half_car")  # the kinds with a controlled reference
+# the kinds with a controlled reference
+CONTROLLED_KINDS = ("quarter_car", "half_car", "full_car")
 TIMESTEP_TOLERANCE = 1e-6  # relative: a rate or a delay this close is whole timesteps
 
 
@@ -47,12 +48,22 @@ def read_control(
         if veh.has(key) and kind.name not in CONTROLLED_KINDS:
             raise veh.error(
                 key,
-                f"a controller is available on the {' and the '.join(CONTROLLED_KINDS)}, "
+                f"a controller is available on the {', the '.join(CONTROLLED_KINDS)}, "
                 f"not on the {kind.name}",
             )
         if veh.has(key):
             spec = _read_one(veh, key, kind, corner.prefix, base, components)
             out.append((corner.prefix, spec))
+    controlled = {prefix for prefix, _ in out}
+    for corner in kind.corners:  # a passive damping shared by corners (an axle's cs_f)
+        for other in kind.corners:
+            if corner.prefix in controlled and other.cs == corner.cs:
+                if other.prefix not in controlled:
+                    raise veh.error(
+                        other.prefix + "control",
+                        f"missing: {corner.prefix}control replaces the damping {corner.cs}, "
+                        f"which {other.prefix.rstrip('_')} shares (give both a controller)",
+                    )
     return tuple(out)
 
 

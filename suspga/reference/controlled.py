@@ -19,8 +19,10 @@ along the extension, zg_i the road under tyre i (on wheel coordinate w_i)::
     F = a,  a' = (u - a) / tau     (active with a lag, u the held command; F = u without)
 
 The quarter car: q = [x_s, x_w], b = [1, 0]. The half car: q = [z, theta, zf, zr]
-(pitch nose down), b = [1, -a, 0, 0] at the front and [1, b, 0, 0] at the rear, the rear
-tyre a + b behind the front on the flat approach until it reaches the road's start.
+(pitch nose down), b = [1, -a, 0, 0] at the front and [1, b, 0, 0] at the rear; the
+full car: q = [z, theta, phi, four wheels], b = [1, -x, y, 0, ...] at a corner (x, y)
+from the CG, each side's tyres on their track. Rear tyres run a + b behind the front,
+on the flat approach until they reach the road's start.
 """
 
 from __future__ import annotations
@@ -43,13 +45,14 @@ from suspga.vehicles.quarter_car import QuarterCarResponses
 
 @dataclass(frozen=True)
 class Tyre:
-    """A tyre: its wheel coordinate, stiffness (N/m), damping (N.s/m) and how far it
-    runs behind the front tyre (m)."""
+    """A tyre: its wheel coordinate, stiffness (N/m), damping (N.s/m), how far it runs
+    behind the front tyre (m) and its road (None: the car's)."""
 
     wheel: int
     kt: float
     ct: float
     behind_m: float = 0.0
+    road: Any = None
 
 
 @dataclass(frozen=True)
@@ -97,7 +100,8 @@ def run(
     grid = np.append(out_time, 2 * out_time[-1] - out_time[-2])  # one step beyond
     n, ntyre = len(m), len(tyres)
     dt = float(grid[1] - grid[0])
-    z0 = road.elevation(np.zeros(1))[0][0]
+    paths = [tyre.road if tyre.road is not None else road for tyre in tyres]
+    z0 = [path.elevation(np.zeros(1))[0][0] for path in paths]
     minv = np.linalg.inv(m)
     laws = []
     for corner in corners:
@@ -124,8 +128,8 @@ def run(
         for i, tyre in enumerate(tyres):
             x = speed_mps * t - tyre.behind_m
             if x >= 0.0:
-                z, slope = _elevation(road, x)
-                zg[i], zgd[i] = z - z0, slope * speed_mps
+                z, slope = _elevation(paths[i], x)
+                zg[i], zgd[i] = z - z0[i], slope * speed_mps
         return zg, zgd
 
     def system(held: Sequence[float]) -> np.ndarray:
@@ -161,9 +165,9 @@ def run(
     for j, law in enumerate(laws):
         instants |= {*samples[j], *(min(s + law["delay"], nrec - 1) for s in samples[j])}
     kinks = {0.0, end, *(grid[i] for i in instants)}
-    for tyre in tyres:
+    for tyre, path in zip(tyres, paths, strict=True):
         start = tyre.behind_m / speed_mps
-        kinks |= {start, *(start + t for t in road_kinks_s(road, speed_mps, end))}
+        kinks |= {start, *(start + t for t in road_kinks_s(path, speed_mps, end))}
     breaks = sorted(t for t in kinks if 0.0 <= t <= end)
     y = np.zeros(nx)
     out = np.empty((nrec, nx))
@@ -272,7 +276,7 @@ def quarter_car(
         failure=(None,),
         susp_velocity_mps=(v[:, 0] - v[:, 1])[None],
     )
-    return with_controls(passive, {"": (r["force"][None], r["command"][None], r["rate"][None])})
+    return _with_corners(passive, r, [("", spec)])
 
 
 def half_car(
@@ -313,12 +317,61 @@ def half_car(
         front_tire_load_n=(tyre_f + static[0, 0])[None],
         rear_tire_load_n=(tyre_r + static[0, 1])[None],
     )  # fmt: skip
+    return _with_corners(passive, r, controls)
+
+
+def full_car(
+    params: Mapping[str, float],
+    controls: Sequence[tuple[str, ControlSpec]],
+    road: Any,
+    speed_mps: float,
+    time_s: np.ndarray,
+) -> Any:
+    """One full car with controlled corners (q = [z, theta, phi, z_fl, z_fr, z_rl, z_rr],
+    small-angle pitch and roll, anti-roll bars, as the exact linear reference) over
+    ``road`` (each side's wheels on their track of a two-track road), the rear tyres a
+    + b behind: its responses with each controlled corner's force, command and
+    extension rate."""
+    from suspga.roads.two_track import track_of
+    from suspga.vehicles import full_car as fc
+
+    m, c, k = fc.mck(params)  # the controlled axles' cs are 0 (the loader's rule)
+    a, b = params["a"], params["b"]
+    tyres, bodies = [], {}
+    for i, name in enumerate(fc.CORNER_NAMES):
+        axle, side = name.split("_")
+        x, y = fc._corner_xy(params, name)
+        tyres.append(
+            Tyre(3 + i, params[f"kt_{axle[0]}"], params[f"ct_{axle[0]}"],
+                 0.0 if axle == "front" else a + b, track_of(road, side))
+        )  # fmt: skip
+        body = np.zeros(7)
+        body[:3] = 1.0, -x, y  # the body point above the wheel: z - x theta + y phi
+        bodies[f"{name}_"] = (body, i)
+    corners = [ControlledCorner(prefix, spec, *bodies[prefix]) for prefix, spec in controls]
+    r = run(m, c, k, tyres, corners, params, road, speed_mps, time_s)
+    q, v = r["q"], r["v"]
+    body_points = np.array([bodies[f"{n}_"][0] for n in fc.CORNER_NAMES])  # (4, 7)
+    extension = q @ body_points.T - q[:, 3:]
+    rate = v @ body_points.T - v[:, 3:]
+    tyre_force = np.column_stack(
+        [t.kt * (r["zg"][:, i] - q[:, 3 + i]) + t.ct * (r["zgd"][:, i] - v[:, 3 + i])
+         for i, t in enumerate(tyres)]
+    )  # fmt: skip
+    static = np.array([[fc._spring_share(params, n) + params[f"mus_{n[0]}"] * GRAVITY_MPS2
+                        for n in fc.CORNER_NAMES]])  # fmt: skip
+    passive = fc.one_design(
+        params, time_s, q, r["acc"], tyre_force + static, static, extension, rate
+    )
+    return _with_corners(passive, r, controls)
+
+
+def _with_corners(passive: Any, r: Mapping[str, np.ndarray], controls: Sequence) -> Any:
+    """The responses with each controlled corner's force, command and extension rate
+    from a :func:`run` (``controls``: (prefix, spec) pairs)."""
     return with_controls(
         passive,
-        {
-            p: (r[p + "force"][None], r[p + "command"][None], r[p + "rate"][None])
-            for p, _ in controls
-        },
+        {p: tuple(r[p + name][None] for name in ("force", "command", "rate")) for p, _ in controls},
     )
 
 
@@ -327,8 +380,9 @@ def scenario_metrics(scen: Any, design: Mapping[str, float]) -> dict[str, float]
     from the reference (the scenario's road and grid, its first speed)."""
     params = scen.parameters(design)
     time_s = scen.road_input().time_s
-    if scen.kind.name == "half_car":
-        responses = half_car(params, scen.kind.controls, scen.road, scen.speed_mps, time_s)
+    if scen.kind.name in ("half_car", "full_car"):
+        car = half_car if scen.kind.name == "half_car" else full_car
+        responses = car(params, scen.kind.controls, scen.road, scen.speed_mps, time_s)
     else:
         (_, spec), *_ = scen.kind.controls
         responses = quarter_car(params, spec, scen.road, scen.speed_mps, time_s)

@@ -505,7 +505,7 @@ def full_car(
         damper force.
     """
     from suspga.roads.two_track import track_of
-    from suspga.vehicles.full_car import CORNER_NAMES, FullCarResponses
+    from suspga.vehicles.full_car import CORNER_NAMES, one_design
 
     g = GRAVITY_MPS2
     ms, iy, ix, a, b = (params[k] for k in ("ms", "iy", "ix", "a", "b"))
@@ -598,25 +598,8 @@ def full_car(
     e = np.array([extensions(row)[0] for row in y])
     ev = np.array([extensions(row)[1] for row in y])
     static = np.array([[c["W"] for c in corners]])
-    out: dict[str, np.ndarray] = {}
-    for i, (name, c) in enumerate(zip(CORNER_NAMES, corners, strict=True)):
-        out[f"{name}_wheel_disp_m"] = y[None, :, 3 + i]
-        out[f"{name}_travel_m"] = e[None, :, i]
-        out[f"{name}_tire_force_n"] = (load[:, i] - static[0, i])[None]
-        out[f"{name}_susp_velocity_mps"] = ev[None, :, i]
-        out[f"{name}_tire_load_n"] = load[None, :, i]
-        out[f"{name}_damper_force_n"] = np.array([c["damper"](float(v)) for v in ev[:, i]])[None]
-    return FullCarResponses(
-        time_s=np.asarray(time_s),
-        timestep_s=float(time_s[1] - time_s[0]),
-        heave_m=y[None, :, 0],
-        pitch_rad=y[None, :, 1],
-        roll_rad=y[None, :, 2],
-        heave_accel_mps2=acc[None, :, 0],
-        pitch_accel_radps2=acc[None, :, 1],
-        roll_accel_radps2=acc[None, :, 2],
-        seat_accel_mps2=(acc[:, 0] - params["xs"] * acc[:, 1] + params["ys"] * acc[:, 2])[None],
-        **out,
-        static_tire_force_n=static,
-        failure=(None,),
-    )
+    dampers = {
+        f"{name}_damper_force_n": np.array([c["damper"](float(v)) for v in ev[:, i]])[None]
+        for i, (name, c) in enumerate(zip(CORNER_NAMES, corners, strict=True))
+    }
+    return one_design(params, time_s, y[:, :7], acc, load, static, e, ev, **dampers)

@@ -224,6 +224,45 @@ Attributes:
 """
 
 
+def one_design(
+    params: Mapping[str, float],
+    time_s: np.ndarray,
+    q: np.ndarray,
+    acc: np.ndarray,
+    tyre_load: np.ndarray,
+    static: np.ndarray,
+    extension: np.ndarray,
+    rate: np.ndarray,
+    **extra: np.ndarray,
+) -> FullCarResponses:
+    """One design's responses from a reference's coordinates and their accelerations
+    (nstep, 7: z, theta, phi, the four wheels), total tyre loads (nstep, 4, N), static
+    loads (1, 4, N), and each corner's extension and its rate (nstep, 4); ``extra``:
+    further fields, (1, nstep) each."""
+    out: dict[str, np.ndarray] = {}
+    for i, name in enumerate(CORNER_NAMES):
+        out[f"{name}_wheel_disp_m"] = q[None, :, 3 + i]
+        out[f"{name}_travel_m"] = extension[None, :, i]
+        out[f"{name}_tire_force_n"] = (tyre_load[:, i] - static[0, i])[None]
+        out[f"{name}_susp_velocity_mps"] = rate[None, :, i]
+        out[f"{name}_tire_load_n"] = tyre_load[None, :, i]
+    return FullCarResponses(
+        time_s=np.asarray(time_s),
+        timestep_s=float(time_s[1] - time_s[0]),
+        heave_m=q[None, :, 0],
+        pitch_rad=q[None, :, 1],
+        roll_rad=q[None, :, 2],
+        heave_accel_mps2=acc[None, :, 0],
+        pitch_accel_radps2=acc[None, :, 1],
+        roll_accel_radps2=acc[None, :, 2],
+        seat_accel_mps2=(acc[:, 0] - params["xs"] * acc[:, 1] + params["ys"] * acc[:, 2])[None],
+        **out,
+        **extra,
+        static_tire_force_n=static,
+        failure=(None,),
+    )
+
+
 def extract(r: Readout) -> FullCarResponses:
     """Responses from the MJCF's sensors."""
     static = r.static_force_n

@@ -13,8 +13,7 @@ import yaml
 
 import suspga
 from suspga import control
-from suspga.reference.controlled import metric_errors, scenario_metrics
-from tests.conftest import ROOT, run_cli
+from tests.conftest import ROOT, run_cli, worst_against_controlled
 
 TOL = 0.005  # 0.5 %
 
@@ -168,19 +167,7 @@ def test_the_lqr_gain_is_the_riccati_optimum(bandwidth_hz):
 @pytest.mark.parametrize("law", sorted(LAWS))
 def test_every_law_matches_the_exact_reference_for_five_designs(law):
     scen = suspga.load(scenario(law))
-    genes = scen.genes
-    rng = np.random.default_rng(8)
-    designs = [
-        {g.name: float(g.low + (g.high - g.low) * u) for g, u in zip(genes, row, strict=True)}
-        for row in rng.random((5, len(genes)))
-    ]
-    simulated = suspga.simulate(scen, designs)
-    worst = {}
-    for design, sim in zip(designs, simulated, strict=True):
-        assert sim.failure is None
-        errors = metric_errors(sim.metrics, scenario_metrics(scen, design))
-        for name, error in errors.items():
-            worst[name] = max(worst.get(name, 0.0), error)
+    worst = worst_against_controlled(scen)
     bad = {k: v for k, v in worst.items() if v > TOL}
     assert not bad, bad
 

@@ -15,8 +15,7 @@ import numpy as np
 import pytest
 
 import suspga
-from suspga.reference.controlled import metric_errors, scenario_metrics
-from tests.conftest import ROOT, half_mapping, run_cli, write_scenario
+from tests.conftest import ROOT, half_mapping, run_cli, worst_against_controlled, write_scenario
 
 TOL = 0.005
 NUMBERS = {
@@ -44,16 +43,7 @@ def scenario(front: str, rear: str) -> dict:
 def test_each_axle_law_matches_the_exact_reference_for_five_designs(front, rear):
     scen = suspga.load(scenario(front, rear))
     assert [p for p, _ in scen.kind.controls] == ["front_", "rear_"]
-    rng = np.random.default_rng(8)
-    designs = [
-        {g.name: float(g.low + (g.high - g.low) * u) for g, u in zip(scen.genes, row, strict=True)}
-        for row in rng.random((5, len(scen.genes)))
-    ]
-    worst = {}
-    for design, sim in zip(designs, suspga.simulate(scen, designs), strict=True):
-        assert sim.failure is None
-        for name, error in metric_errors(sim.metrics, scenario_metrics(scen, design)).items():
-            worst[name] = max(worst.get(name, 0.0), error)
+    worst = worst_against_controlled(scen)
     assert {"front_rms_control_force", "rear_rms_control_force"} <= set(worst)
     bad = {k: v for k, v in worst.items() if v > TOL}
     assert not bad, bad
@@ -107,7 +97,7 @@ BAD = {
         lambda d: d["vehicle"]["rear_control"].update(c_min=7000.0),
         "rear_control.c_min",
     ),
-    "a controller on the full car": (
+    "the half car's axle keys on the full car": (
         lambda d: d["vehicle"].update(model="full_car"),
         "vehicle.",
     ),
@@ -131,13 +121,5 @@ def test_the_shipped_semi_active_half_car_holds_its_reference_at_its_timestep():
     scen = suspga.load(ROOT / "scenarios" / "half_car_semi_active.yaml")
     assert [p for p, _ in scen.kind.controls] == ["front_", "rear_"]
     scen = suspga.edit(scen, {"road.length": 40.0})  # its car, law and timestep
-    rng = np.random.default_rng(8)
-    designs = [
-        {g.name: float(g.low + (g.high - g.low) * u) for g, u in zip(scen.genes, row, strict=True)}
-        for row in rng.random((5, len(scen.genes)))
-    ]
-    for design, sim in zip(designs, suspga.simulate(scen, designs), strict=True):
-        assert sim.failure is None and np.isfinite(sim.objective)
-        errors = metric_errors(sim.metrics, scenario_metrics(scen, design))
-        bad = {k: v for k, v in errors.items() if v > TOL}
-        assert not bad, bad
+    bad = {k: v for k, v in worst_against_controlled(scen).items() if v > TOL}
+    assert not bad, bad

@@ -64,7 +64,7 @@ def controlled(kind):
     return control.compose(kind, tuple((c.prefix, spec) for c in kind.corners))
 
 
-CONTROLLED = ("quarter_car", "half_car")
+CONTROLLED = ("quarter_car", "half_car", "full_car")
 CASES = [
     (name, algorithm, parts)
     for name in sorted(KINDS)
