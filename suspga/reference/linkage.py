@@ -1,0 +1,203 @@
+"""The geometric reference for linkage corners: the loop-closure equations of a double
+wishbone or a MacPherson strut, solved with scipy for the upright's pose at each wheel
+travel (the chassis fixed, quasi-static), and the kinematic quantities read from it.
+
+The upright is a rigid body carrying its hardpoints (the ball joints, the tie rod's outer
+end, the strut's lower point, the wheel centre and the spin axis, +y at design). Its pose
+is a rotation vector w and a translation t about the design wheel centre c0:
+p' = c0 + t + R(w) (p - c0). Six equations fix it:
+
+- double wishbone: each ball joint at its arm's two chassis-pivot distances (4), the
+  tie rod's length (1), the wheel centre's height c0_z + travel (1);
+- MacPherson strut: the lower ball joint at its arm's two pivot distances (2), the tie
+  rod's length (1), the top mount on the strut's line through the upright (2, its
+  offsets across the line), the wheel centre's height (1).
+
+Solved by ``scipy.optimize.least_squares`` (Levenberg-Marquardt, tolerances at machine
+precision) from the previous travel's pose; the residual is the closure error, below
+1e-12 m. SAE J670 conventions, the left corner (the right mirrors it, with the same
+signs): camber + top outward; toe + toe-in; caster + kingpin axis top rearward; kingpin
+inclination + top inward; travel + up. The kingpin axis runs from the lower ball joint to
+the upper one (double wishbone) or to the top mount (strut).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import least_squares
+from scipy.spatial.transform import Rotation
+
+from suspga.linkage.hardpoints import Hardpoints
+
+CLOSURE_TOLERANCE_M = 1e-12
+LOCKED_M = 1e-9  # a closure error above this: the linkage cannot reach the travel
+
+
+class Locked(ValueError):
+    """The linkage cannot close at a travel (it locks or cannot reach it)."""
+
+    def __init__(self, travel_m: float, error_m: float):
+        super().__init__(f"the linkage cannot reach a travel of {travel_m * 1e3:+.1f} mm "
+                         f"(closure error {error_m:.2g} m)")  # fmt: skip
+        self.travel_m = travel_m
+
+
+@dataclass(frozen=True)
+class Pose:
+    """The upright at one travel: rotation (3, 3), translation (3,) about the design
+    wheel centre, and the closure error (m)."""
+
+    rotation: np.ndarray
+    translation: np.ndarray
+    error_m: float
+
+
+def _place(h: Hardpoints, pose: Pose, name: str) -> np.ndarray:
+    c0 = h.points["wheel_centre"]
+    return c0 + pose.translation + pose.rotation @ (h.points[name] - c0)
+
+
+def _residuals(x: np.ndarray, h: Hardpoints, travel_m: float) -> np.ndarray:
+    p = h.points
+    c0 = p["wheel_centre"]
+    rot = Rotation.from_rotvec(x[:3]).as_matrix()
+
+    def moved(name: str) -> np.ndarray:
+        return c0 + x[3:] + rot @ (p[name] - c0)
+
+    def length(a: str, fixed: str) -> float:
+        return np.linalg.norm(moved(a) - p[fixed]) - np.linalg.norm(p[a] - p[fixed])
+
+    out = []
+    if h.template == "double_wishbone":
+        for arm in ("upper_arm", "lower_arm"):
+            for pivot in ("front", "back"):
+                out.append(length(f"{arm}_upright", f"{arm}_{pivot}"))
+    else:
+        for pivot in ("front", "back"):
+            out.append(length("lower_arm_upright", f"lower_arm_{pivot}"))
+        axis = p["strut_chassis"] - p["strut_upright"]
+        axis /= np.linalg.norm(axis)
+        across = np.linalg.svd(axis[None])[2][1:]  # two unit vectors across the strut
+        offset = p["strut_chassis"] - moved("strut_upright")
+        out += list((rot @ across.T).T @ offset)
+    out.append(length("tierod_upright", "tierod_chassis"))
+    out.append(x[5] - travel_m)  # the wheel centre's height change
+    return np.array(out)
+
+
+def solve(
+    h: Hardpoints, travel_m: float, start: np.ndarray | None = None
+) -> tuple[Pose, np.ndarray]:
+    """The upright's pose at ``travel_m`` (m, + up) and its 6 pose numbers (a start for
+    the next travel).
+
+    Raises:
+        Locked: the equations have no solution there (closure error above LOCKED_M).
+    """
+    x0 = np.zeros(6) if start is None else start
+    fit = least_squares(
+        _residuals, x0, args=(h, travel_m), method="lm", xtol=1e-15, ftol=1e-15, gtol=1e-15,
+        max_nfev=2000,
+    )  # fmt: skip
+    error = float(np.max(np.abs(fit.fun)))
+    if error > LOCKED_M:
+        raise Locked(travel_m, error)
+    pose = Pose(Rotation.from_rotvec(fit.x[:3]).as_matrix(), fit.x[3:].copy(), error)
+    return pose, fit.x
+
+
+@dataclass(frozen=True)
+class Kinematics:
+    """A kinematic sweep: per travel (n,) each; angles in degrees, lengths in m.
+
+    Attributes:
+        travel_m: wheel-centre travel from design, + up.
+        camber_deg, toe_deg, caster_deg, kingpin_deg: the wheel's and the kingpin
+            axis's angles (SAE J670, see the module).
+        spring_length_m: between the spring's two points.
+        motion_ratio: -d(spring length)/d(travel): the spring's compression per unit
+            of wheel travel.
+        closure_error_m: the largest loop-closure residual of each pose.
+        camber_gain_deg_per_m, bump_steer_deg_per_m: d camber / d travel and d toe / d
+            travel at the design position (central difference of the sweep's own
+            solver, 1 mm each way).
+    """
+
+    travel_m: np.ndarray
+    camber_deg: np.ndarray
+    toe_deg: np.ndarray
+    caster_deg: np.ndarray
+    kingpin_deg: np.ndarray
+    spring_length_m: np.ndarray
+    motion_ratio: np.ndarray
+    closure_error_m: np.ndarray
+    camber_gain_deg_per_m: float
+    bump_steer_deg_per_m: float
+
+
+def angles(h: Hardpoints, pose: Pose) -> tuple[float, float, float, float]:
+    """(camber, toe, caster, kingpin inclination) in degrees at a pose."""
+    spin = pose.rotation @ np.array([0.0, h.side, 0.0])  # outward
+    y_out = h.side * spin[1]
+    camber = np.degrees(np.arctan2(-spin[2], y_out))
+    toe = np.degrees(np.arctan2(spin[0], y_out))
+    top = "upper_arm_upright" if h.template == "double_wishbone" else None
+    low = _place(h, pose, "lower_arm_upright")
+    high = _place(h, pose, top) if top else h.points["strut_chassis"]
+    k = high - low
+    caster = np.degrees(np.arctan2(-k[0], k[2]))
+    kingpin = np.degrees(np.arctan2(-h.side * k[1], k[2]))
+    return float(camber), float(toe), float(caster), float(kingpin)
+
+
+def spring_length(h: Hardpoints, pose: Pose) -> float:
+    """The spring's length at a pose: between its chassis point and its point on the
+    lower arm (turned with the arm about its pivot axis) or on the upright (strut)."""
+    p = h.points
+    if h.template == "macpherson":
+        return float(np.linalg.norm(p["strut_chassis"] - _place(h, pose, "strut_upright")))
+    front, back = p["lower_arm_front"], p["lower_arm_back"]
+    axis = (back - front) / np.linalg.norm(back - front)
+
+    def radial(q: np.ndarray) -> np.ndarray:
+        r = q - front
+        return r - (r @ axis) * axis
+
+    before, after = radial(p["lower_arm_upright"]), radial(_place(h, pose, "lower_arm_upright"))
+    angle = np.arctan2(np.cross(before, after) @ axis, before @ after)
+    arm = Rotation.from_rotvec(angle * axis).apply(p["spring_arm"] - front) + front
+    return float(np.linalg.norm(p["spring_chassis"] - arm))
+
+
+def sweep(h: Hardpoints, low_m: float, high_m: float, steps: int) -> Kinematics:
+    """The kinematics over travels from ``low_m`` to ``high_m`` (``steps`` points),
+    each pose solved from its neighbour's, outward from the design position."""
+    travel = np.linspace(low_m, high_m, steps)
+    order = np.argsort(np.abs(travel))  # from the design outward
+    results: dict[int, tuple[Pose, np.ndarray]] = {}
+    for i in order:
+        near = min(results, key=lambda j: abs(travel[j] - travel[i]), default=None)
+        start = results[near][1] if near is not None else None
+        results[i] = solve(h, float(travel[i]), start)
+    poses = [results[i][0] for i in range(steps)]
+    values = np.array([angles(h, pose) for pose in poses])
+    length = np.array([spring_length(h, pose) for pose in poses])
+    ratio = -np.gradient(length, travel) if steps > 1 else np.full(1, np.nan)
+    _, x0 = solve(h, 0.0)
+    up, down = solve(h, 1e-3, x0)[0], solve(h, -1e-3, x0)[0]
+    gain = [(a - b) / 2e-3 for a, b in zip(angles(h, up), angles(h, down), strict=True)]
+    return Kinematics(
+        travel_m=travel,
+        camber_deg=values[:, 0],
+        toe_deg=values[:, 1],
+        caster_deg=values[:, 2],
+        kingpin_deg=values[:, 3],
+        spring_length_m=length,
+        motion_ratio=ratio,
+        closure_error_m=np.array([pose.error_m for pose in poses]),
+        camber_gain_deg_per_m=gain[0],
+        bump_steer_deg_per_m=gain[1],
+    )

@@ -1,0 +1,143 @@
+"""The geometric reference for linkage corners: the Chrono::Vehicle files read, the loop
+closed to 1e-12 m over +-80 mm of travel for both templates and five perturbed hardpoint
+sets each, a parallelogram linkage's exact answer (no camber, no toe, the arc it swings
+on), the mirror corner, and bad input."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from suspga.errors import InputError
+from suspga.linkage.hardpoints import Hardpoints, load
+from suspga.reference import linkage
+
+DATA = Path(__file__).resolve().parent.parent / "data" / "suspensions"
+FILES = {
+    "double_wishbone": DATA / "HMMWV_DoubleWishboneFront.json",
+    "macpherson": DATA / "Generic_MacPhersonStrut.json",
+}
+
+
+def perturbed(h: Hardpoints, seed: int) -> Hardpoints:
+    """Every hardpoint moved by up to 5 mm in each coordinate (wheel centre included)."""
+    rng = np.random.default_rng(seed)
+    points = {k: v + rng.uniform(-0.005, 0.005, 3) for k, v in h.points.items()}
+    return Hardpoints(h.template, points, h.source)
+
+
+@pytest.mark.parametrize("template", sorted(FILES))
+@pytest.mark.parametrize("seed", [None, 1, 2, 3, 4, 5])
+def test_the_loop_closes_over_the_travel(template, seed):
+    h = load(FILES[template])
+    assert h.template == template
+    if seed is not None:
+        h = perturbed(h, seed)
+    k = linkage.sweep(h, -0.08, 0.08, 17)
+    assert k.closure_error_m.max() <= linkage.CLOSURE_TOLERANCE_M
+    assert k.camber_deg[8] == pytest.approx(0.0, abs=1e-9)  # the design: spin axis +y
+    assert k.toe_deg[8] == pytest.approx(0.0, abs=1e-9)
+    assert np.all(np.isfinite(k.motion_ratio)) and np.all(k.motion_ratio > 0)
+
+
+def parallelogram() -> Hardpoints:
+    """Upper arm, lower arm and tie rod all 0.4 m long and parallel (pivots along x):
+    the upright translates on an arc without turning."""
+    p = {
+        "upper_arm_front": [0.2, 0.3, 0.2], "upper_arm_back": [-0.2, 0.3, 0.2],
+        "upper_arm_upright": [0.0, 0.7, 0.2],
+        "lower_arm_front": [0.2, 0.3, -0.1], "lower_arm_back": [-0.2, 0.3, -0.1],
+        "lower_arm_upright": [0.0, 0.7, -0.1],
+        "tierod_chassis": [-0.15, 0.3, 0.05], "tierod_upright": [-0.15, 0.7, 0.05],
+        "spring_chassis": [0.0, 0.45, 0.45], "spring_arm": [0.0, 0.5, -0.1],
+        "wheel_centre": [0.0, 0.9, 0.05],
+    }  # fmt: skip
+    return Hardpoints("double_wishbone", {k: np.array(v) for k, v in p.items()})
+
+
+def test_a_parallelogram_translates_on_its_arc():
+    h = parallelogram()
+    k = linkage.sweep(h, -0.08, 0.08, 9)
+    np.testing.assert_allclose(k.camber_deg, 0.0, atol=1e-9)
+    np.testing.assert_allclose(k.toe_deg, 0.0, atol=1e-9)
+    assert k.camber_gain_deg_per_m == pytest.approx(0.0, abs=1e-6)
+    for travel in k.travel_m:
+        pose, _ = linkage.solve(h, float(travel))
+        lateral = 0.4 * (np.cos(np.arcsin(travel / 0.4)) - 1.0)  # the arms' arc
+        np.testing.assert_allclose(pose.translation, [0.0, lateral, travel], atol=1e-12)
+        # the spring's lower end turns with the lower arm: a 0.2 m radius about its axis
+        angle = np.arcsin(travel / 0.4)
+        end = np.array([0.0, 0.3 + 0.2 * np.cos(angle), -0.1 + 0.2 * np.sin(angle)])
+        assert linkage.spring_length(h, pose) == pytest.approx(
+            np.linalg.norm(end - h.points["spring_chassis"]), abs=1e-12
+        )
+
+
+@pytest.mark.parametrize("template", sorted(FILES))
+def test_the_right_corner_mirrors_the_left(template):
+    left = load(FILES[template])
+    a, b = linkage.sweep(left, -0.05, 0.05, 5), linkage.sweep(left.mirrored(), -0.05, 0.05, 5)
+    for name in ("camber_deg", "toe_deg", "caster_deg", "kingpin_deg", "spring_length_m"):
+        np.testing.assert_allclose(getattr(a, name), getattr(b, name), atol=1e-10)
+
+
+def test_the_same_points_in_yaml_give_the_same_sweep(tmp_path):
+    h = load(FILES["double_wishbone"])
+    path = tmp_path / "hmmwv.yaml"
+    points = {k: v.tolist() for k, v in h.points.items()}
+    path.write_text(yaml.safe_dump({"template": "double_wishbone", "points": points}))
+    a, b = linkage.sweep(h, -0.05, 0.05, 5), linkage.sweep(load(path), -0.05, 0.05, 5)
+    np.testing.assert_array_equal(a.camber_deg, b.camber_deg)
+
+
+def test_hardpoints_move_by_coordinate():
+    h = load(FILES["double_wishbone"]).moved({"tierod_chassis.z": 0.07})
+    assert h.points["tierod_chassis"][2] == 0.07
+    with pytest.raises(InputError, match=r"tierod_chassis\.w"):
+        h.moved({"tierod_chassis.w": 0.0})
+
+
+def chrono(tmp_path: Path, change) -> Path:
+    data = json.loads(FILES["double_wishbone"].read_text())
+    change(data)
+    path = tmp_path / "corner.json"
+    path.write_text(json.dumps(data))
+    return path
+
+
+def _same_pivots(d: dict) -> None:
+    arm = d["Upper Control Arm"]
+    arm["Location Chassis Back"] = arm["Location Chassis Front"]
+
+
+BAD = {
+    "a missing hardpoint": (
+        lambda d: d["Tierod"].pop("Location Chassis"),
+        "Tierod.Location Chassis",
+    ),
+    "an arm of zero length": (_same_pivots, "Upper Control Arm.Location Chassis Back"),
+    "another template": (lambda d: d.update(Template="SolidAxle"), "Template"),
+    "a point that is not three numbers": (
+        lambda d: d["Tierod"].update({"Location Upright": [0.1, 0.2]}),
+        "Tierod.Location Upright",
+    ),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD))
+def test_bad_hardpoint_files_name_the_file_and_key(case, tmp_path):
+    change, key = BAD[case]
+    path = chrono(tmp_path, change)
+    with pytest.raises(InputError) as caught:
+        load(path)
+    text = str(caught.value)
+    assert str(path) in text and key in text, text
+
+
+def test_a_travel_the_linkage_cannot_reach_is_named():
+    with pytest.raises(linkage.Locked, match=r"\+600\.0 mm"):  # the first that locks
+        linkage.sweep(parallelogram(), 0.0, 1.2, 3)
