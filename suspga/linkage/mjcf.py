@@ -1,18 +1,20 @@
-"""A double-wishbone corner as MJCF, built from its hardpoints, and its quasi-static pose
-at a lower-arm angle.
+"""Linkage corners as MJCF, built from their hardpoints, and their quasi-static pose at a
+lower-arm angle.
 
-The tree: the upper and lower arms on hinges to the chassis (the world) about their two
-pivots' line; the upright on a ball joint at the lower ball joint, a child of the lower
-arm; the tie rod on a ball joint at its chassis point. Two ``connect`` equalities close
-the loops: the upright to the upper arm at the upper ball joint, the upright to the tie
-rod at its outer end. A ``joint`` equality holds the lower arm at the angle asked for.
+The tree: the lower arm on a hinge to the chassis (the world) about its two pivots'
+line; the upright on a ball joint at the lower ball joint, a child of the lower arm; the
+tie rod on a ball joint at its chassis point, a ``connect`` closing it at the upright.
+A double wishbone adds the upper arm on its hinge, a ``connect`` closing it at the upper
+ball joint; a MacPherson strut adds the strut: its rod on a ball joint at the top mount,
+its tube sliding on the rod along the strut's line, a ``weld`` fixing the tube to the
+upright. A ``joint`` equality holds the lower arm at the angle asked for.
 
 MuJoCo's equality constraints are soft: with the defaults the loops stay open by 0.4 mm
 and the pose is still moving after 3 s. Here every equality has solref (0.0004, 1) and
 solimp (0.9999, 0.9999, 0.001) with a 0.2 ms step, a solver tolerance of 1e-14 and 200
 iterations, no gravity and joint damping, and the pose is read after 4 s of settling:
-the loops close to 2e-8 m and the velocities are below 1e-12
-(tests/linkage/test_mjcf.py).
+the double wishbone's loops close to 2e-8 m, the strut's to 2e-7 m
+(tests/linkage/test_mjcf.py, docs/linkage.md).
 """
 
 from __future__ import annotations
@@ -35,52 +37,106 @@ def _unit(v: np.ndarray) -> np.ndarray:
     return v / np.linalg.norm(v)
 
 
-def double_wishbone(h: Hardpoints) -> mujoco.MjModel:
-    """The corner's model (a double wishbone's hardpoints)."""
-    if h.template != "double_wishbone":
-        raise ValueError(f"a double wishbone's hardpoints, not a {h.template}'s")
-    p = h.points
+def build(h: Hardpoints) -> mujoco.MjModel:
+    """The corner's model, for either template."""
+    return double_wishbone(h) if h.template == "double_wishbone" else macpherson(h)
+
+
+def _spec() -> mujoco.MjSpec:
     spec = mujoco.MjSpec()
     spec.option.gravity = [0.0, 0.0, 0.0]
     spec.option.timestep = TIMESTEP_S
     spec.option.tolerance = 1e-14
     spec.option.iterations = 200
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    return spec
+
+
+def _link(parent, name, origin, tip, joint, axis=None, mass=1.0):
+    """A body at ``origin`` on its joint, a capsule to ``tip`` (its frame = the world's)."""
+    body = parent.add_body(name=name, pos=origin)
+    kw = {"axis": axis} if axis is not None else {}
+    body.add_joint(name=name + "_joint", type=joint, damping=DAMPING, **kw)
+    body.add_geom(
+        type=mujoco.mjtGeom.mjGEOM_CAPSULE, fromto=np.r_[np.zeros(3), tip], size=[0.01, 0, 0],
+        mass=mass,
+    )  # fmt: skip
+    return body
+
+
+def _lower_arm_and_upright(spec: mujoco.MjSpec, h: Hardpoints, tip: np.ndarray):
+    """The lower arm on its hinge, the upright on a ball joint at its ball joint (a
+    capsule to ``tip``), the tie rod, the held arm angle and the sites read."""
+    p = h.points
     world = spec.worldbody
+    front, back = p["lower_arm_front"], p["lower_arm_back"]
     hinge, ball = mujoco.mjtJoint.mjJNT_HINGE, mujoco.mjtJoint.mjJNT_BALL
-    capsule = mujoco.mjtGeom.mjGEOM_CAPSULE
-
-    def link(parent, name, origin, tip, joint, axis=None, mass=1.0):
-        body = parent.add_body(name=name, pos=origin)
-        kw = {"axis": axis} if axis is not None else {}
-        body.add_joint(name=name + "_joint", type=joint, damping=DAMPING, **kw)
-        body.add_geom(type=capsule, fromto=np.r_[np.zeros(3), tip], size=[0.01, 0, 0], mass=mass)
-        return body
-
-    for arm in ("upper_arm", "lower_arm"):
-        front, back = p[f"{arm}_front"], p[f"{arm}_back"]
-        link(world, arm, front, p[f"{arm}_upright"] - front, hinge, _unit(back - front))
-    lower = spec.body("lower_arm")
-    lower.add_site(name="spring_arm", pos=p["spring_arm"] - p["lower_arm_front"])
-    world.add_site(name="spring_chassis", pos=p["spring_chassis"])
+    lower = _link(world, "lower_arm", front, p["lower_arm_upright"] - front, hinge,
+                  _unit(back - front))  # fmt: skip
     origin = p["lower_arm_upright"]
-    upright = link(
-        lower, "upright", origin - p["lower_arm_front"], p["upper_arm_upright"] - origin, ball
-    )
+    upright = _link(lower, "upright", origin - front, tip - origin, ball)
     upright.add_site(name="wheel_centre", pos=p["wheel_centre"] - origin)
     upright.add_site(name="spin", pos=p["wheel_centre"] - origin + np.array([0.0, h.side, 0.0]))
-    link(world, "tierod", p["tierod_chassis"], p["tierod_upright"] - p["tierod_chassis"], ball,
-         mass=0.5)  # fmt: skip
-    connect, by_body = mujoco.mjtEq.mjEQ_CONNECT, mujoco.mjtObj.mjOBJ_BODY
-    for other, point in (("upper_arm", "upper_arm_upright"), ("tierod", "tierod_upright")):
-        eq = spec.add_equality(type=connect, name1="upright", name2=other, objtype=by_body)
-        eq.data[:3] = p[point] - origin
-        eq.solref, eq.solimp = SOLREF, SOLIMP
+    _link(world, "tierod", p["tierod_chassis"], p["tierod_upright"] - p["tierod_chassis"], ball,
+          mass=0.5)  # fmt: skip
+    _close(spec, "tierod", p["tierod_upright"] - origin)
     held = spec.add_equality(
         name="lower_arm_angle", type=mujoco.mjtEq.mjEQ_JOINT, name1="lower_arm_joint",
         objtype=mujoco.mjtObj.mjOBJ_JOINT,
     )  # fmt: skip
     held.solref, held.solimp = SOLREF, SOLIMP
+    return lower, upright
+
+
+def _close(spec: mujoco.MjSpec, other: str, anchor: np.ndarray) -> None:
+    """A ``connect`` of the upright to ``other`` at ``anchor`` (the upright's frame)."""
+    eq = spec.add_equality(
+        type=mujoco.mjtEq.mjEQ_CONNECT, name1="upright", name2=other,
+        objtype=mujoco.mjtObj.mjOBJ_BODY,
+    )  # fmt: skip
+    eq.data[:3] = anchor
+    eq.solref, eq.solimp = SOLREF, SOLIMP
+
+
+def macpherson(h: Hardpoints) -> mujoco.MjModel:
+    """A MacPherson strut: the lower arm and upright as the double wishbone's, the strut's
+    rod on a ball joint at the top mount sliding along the strut's line into its tube,
+    which a ``weld`` fixes to the upright."""
+    if h.template != "macpherson":
+        raise ValueError(f"a MacPherson strut's hardpoints, not a {h.template}'s")
+    p = h.points
+    spec = _spec()
+    _lower_arm_and_upright(spec, h, p["strut_upright"])
+    top, low = p["strut_chassis"], p["strut_upright"]
+    axis = _unit(low - top)
+    rod = _link(spec.worldbody, "strut_rod", top, low - top, mujoco.mjtJoint.mjJNT_BALL, mass=0.5)
+    tube = _link(rod, "strut_tube", low - top, 0.1 * axis, mujoco.mjtJoint.mjJNT_SLIDE, axis,
+                 mass=0.5)  # fmt: skip
+    tube.add_site(name="strut_upright")
+    spec.worldbody.add_site(name="strut_chassis", pos=top)
+    weld = spec.add_equality(
+        type=mujoco.mjtEq.mjEQ_WELD, name1="upright", name2="strut_tube",
+        objtype=mujoco.mjtObj.mjOBJ_BODY,
+    )  # fmt: skip
+    weld.data[:3] = 0.0  # at the tube's origin, the strut's lower point
+    weld.solref, weld.solimp = SOLREF, SOLIMP
+    return spec.compile()
+
+
+def double_wishbone(h: Hardpoints) -> mujoco.MjModel:
+    """A double wishbone: the lower arm and upright, the upper arm on its hinge and a
+    ``connect`` closing it at the upper ball joint."""
+    if h.template != "double_wishbone":
+        raise ValueError(f"a double wishbone's hardpoints, not a {h.template}'s")
+    p = h.points
+    spec = _spec()
+    lower, _ = _lower_arm_and_upright(spec, h, p["upper_arm_upright"])
+    front, back = p["upper_arm_front"], p["upper_arm_back"]
+    _link(spec.worldbody, "upper_arm", front, p["upper_arm_upright"] - front,
+          mujoco.mjtJoint.mjJNT_HINGE, _unit(back - front))  # fmt: skip
+    _close(spec, "upper_arm", p["upper_arm_upright"] - p["lower_arm_upright"])
+    lower.add_site(name="spring_arm", pos=p["spring_arm"] - p["lower_arm_front"])
+    spec.worldbody.add_site(name="spring_chassis", pos=p["spring_chassis"])
     return spec.compile()
 
 
@@ -113,17 +169,26 @@ def settle(model: mujoco.MjModel, h: Hardpoints, angle_rad: float) -> MujocoPose
         return b.xpos + b.xmat.reshape(3, 3) @ (p[name] - p[origin])
 
     gaps = [
-        point("upper_arm", "upper_arm_upright", "upper_arm_front")
-        - point("upright", "upper_arm_upright", "lower_arm_upright"),
         point("tierod", "tierod_upright", "tierod_chassis")
-        - point("upright", "tierod_upright", "lower_arm_upright"),
+        - point("upright", "tierod_upright", "lower_arm_upright")
     ]
+    if h.template == "double_wishbone":
+        springs = ("spring_chassis", "spring_arm")
+        gaps.append(
+            point("upper_arm", "upper_arm_upright", "upper_arm_front")
+            - point("upright", "upper_arm_upright", "lower_arm_upright")
+        )
+    else:
+        springs = ("strut_chassis", "strut_upright")
+        gaps.append(
+            data.site("strut_upright").xpos - point("upright", "strut_upright", "lower_arm_upright")
+        )
     return MujocoPose(
         travel_m=float(centre[2] - p["wheel_centre"][2]),
         camber_deg=float(np.degrees(np.arctan2(-spin[2], y_out))),
         toe_deg=float(np.degrees(np.arctan2(spin[0], y_out))),
         spring_length_m=float(
-            np.linalg.norm(data.site("spring_chassis").xpos - data.site("spring_arm").xpos)
+            np.linalg.norm(data.site(springs[0]).xpos - data.site(springs[1]).xpos)
         ),
         closure_m=float(max(np.linalg.norm(g) for g in gaps)),
         speed=float(np.max(np.abs(data.qvel))),
