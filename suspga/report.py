@@ -13,6 +13,7 @@ import os
 import tempfile
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import matplotlib
 
@@ -358,6 +359,36 @@ def hypervolume_figure(record: RunRecord, path: Path) -> None:
     ax.set_xlabel("generation")
     ax.set_ylabel("hypervolume")
     ax.set_title(f"{record.scenario_name}: hypervolume per generation{note}", fontsize=10)
+    save_figure(fig, path)
+
+
+def kinematics_figure(k: Any, title: str, path: Path) -> None:
+    """A corner's kinematic curves over its travel: camber and toe, caster and kingpin
+    inclination, spring length and motion ratio (``suspga.linkage.kinematics``)."""
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4.2), constrained_layout=True)
+    mm = k.travel_m * 1e3
+    pairs = (
+        (("camber_deg", "camber"), ("toe_deg", "toe (+ in)"), "angle (deg)"),
+        (("caster_deg", "caster"), ("kingpin_deg", "kingpin inclination"), "angle (deg)"),
+        (("spring_length_m", "spring length (m)"), ("motion_ratio", "motion ratio (-)"), None),
+    )
+    for ax, (first, second, unit) in zip(axes, pairs, strict=True):
+        ax.plot(mm, getattr(k, first[0]), label=first[1])
+        if unit is None:  # length and ratio: two axes
+            ax.set_ylabel(first[1])
+            twin = ax.twinx()
+            twin.plot(mm, getattr(k, second[0]), color="tab:orange", label=second[1])
+            twin.set_ylabel(second[1])
+        else:
+            ax.plot(mm, getattr(k, second[0]), label=second[1])
+            ax.set_ylabel(unit)
+            ax.legend(fontsize=8)
+        ax.set_xlabel("wheel travel (mm, + up)")
+        ax.grid(alpha=0.3)
+    fig.suptitle(
+        f"{title}: camber gain {k.camber_gain_deg_per_m:.2f} deg/m, "
+        f"bump steer {k.bump_steer_deg_per_m:.2f} deg/m at design"
+    )
     save_figure(fig, path)
 
 

@@ -187,6 +187,22 @@ def build_parser() -> argparse.ArgumentParser:
     )
     rep.add_argument("--json", action="store_true", help="print the summary as one JSON object")
 
+    kin = commands.add_parser(
+        "kinematics",
+        help="a linkage corner's kinematics (K&C) sweep in MuJoCo",
+        description="Camber, toe, caster, kingpin inclination, spring length and motion "
+        "ratio of a linkage corner (Chrono::Vehicle JSON or YAML hardpoints) over its "
+        "wheel travel, the chassis fixed; camber gain and bump steer at design.",
+    )
+    kin.add_argument("file", type=Path, help="hardpoints: Chrono JSON or YAML")
+    kin.add_argument(
+        "--travel", type=float, nargs=2, default=(-0.08, 0.08), metavar=("MIN", "MAX"),
+        help="wheel-centre travel from design, m, + up (default -0.08 0.08)",
+    )  # fmt: skip
+    kin.add_argument("--steps", type=int, default=17, help="travels in the sweep (default 17)")
+    kin.add_argument("--json", action="store_true", help="print one JSON object")
+    kin.add_argument("--plot", type=Path, metavar="PNG", help="write the curves")
+
     ins = commands.add_parser(
         "inspect",
         help="what is in a run log",

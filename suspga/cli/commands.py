@@ -582,6 +582,51 @@ def cmd_report(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
     return 0
 
 
+MAX_TRAVEL_M = 0.3  # a sweep further than this from design is no suspension's
+MAX_STEPS = 401
+
+
+def cmd_kinematics(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
+    from suspga.linkage import hardpoints, kinematics
+
+    low, high = args.travel
+    if not (np.isfinite(low) and np.isfinite(high) and low < high):
+        raise InputError("MIN must be below MAX, both finite", file="--travel")
+    if max(abs(low), abs(high)) > MAX_TRAVEL_M:
+        raise InputError(f"beyond {MAX_TRAVEL_M:g} m of travel", file="--travel")
+    if not 2 <= args.steps <= MAX_STEPS:
+        raise InputError(f"must lie within 2 and {MAX_STEPS}", file="--steps")
+    if args.plot is not None:
+        _check_output(args.plot, "--plot")
+    corner = hardpoints.load(args.file)
+    try:
+        k = kinematics.sweep(corner, low, high, args.steps)
+    except kinematics.Locked as exc:
+        raise InputError(str(exc), file=str(args.file)) from None
+    if args.plot is not None:
+        report.kinematics_figure(k, f"{args.file.name} ({corner.template})", args.plot)
+    payload = {"file": str(args.file), "template": corner.template, **k.as_json()}
+
+    def table(out: IO[str]) -> None:
+        out.write(f"{args.file} ({corner.template}), chassis fixed\n")
+        out.write(f"{'travel mm':>10}{'camber':>9}{'toe':>9}{'caster':>9}{'kingpin':>9}"
+                  f"{'spring mm':>11}{'MR':>8}\n")  # fmt: skip
+        for i in range(len(k.travel_m)):
+            out.write(
+                f"{k.travel_m[i] * 1e3:10.1f}{k.camber_deg[i]:9.3f}{k.toe_deg[i]:9.3f}"
+                f"{k.caster_deg[i]:9.3f}{k.kingpin_deg[i]:9.3f}"
+                f"{k.spring_length_m[i] * 1e3:11.2f}{k.motion_ratio[i]:8.4f}\n"
+            )
+        out.write(
+            f"at design: camber gain {k.camber_gain_deg_per_m:.2f} deg/m, bump steer "
+            f"{k.bump_steer_deg_per_m:.2f} deg/m (angles in deg; camber + top out, "
+            "toe + in)\n"
+        )
+
+    emit(out, payload, as_json=args.json, table=table)
+    return 0
+
+
 def cmd_inspect(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
     record = read_log(args.log)
     start, end = record.time_span_ns
@@ -655,6 +700,7 @@ COMMANDS = {
     "landscape": cmd_landscape,
     "report": cmd_report,
     "inspect": cmd_inspect,
+    "kinematics": cmd_kinematics,
     "layout": cmd_layout,
     "iri": cmd_iri,
     "road": cmd_road,

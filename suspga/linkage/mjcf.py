@@ -7,7 +7,8 @@ tie rod on a ball joint at its chassis point, a ``connect`` closing it at the up
 A double wishbone adds the upper arm on its hinge, a ``connect`` closing it at the upper
 ball joint; a MacPherson strut adds the strut: its rod on a ball joint at the top mount,
 its tube sliding on the rod along the strut's line, a ``weld`` fixing the tube to the
-upright. A ``joint`` equality holds the lower arm at the angle asked for.
+upright. A ``joint`` equality holds the lower arm at an angle, or, in its place, a jack (a point
+on slides in x, y and z joined to the wheel centre) holds the wheel centre's height.
 
 MuJoCo's equality constraints are soft: with the defaults the loops stay open by 0.4 mm
 and the pose is still moving after 3 s. Here every equality has solref (0.0004, 1) and
@@ -25,11 +26,13 @@ import mujoco
 import numpy as np
 
 from suspga.linkage.hardpoints import Hardpoints
+from suspga.linkage.kinematics import angles_of
 
 SOLREF = (0.0004, 1.0)
 SOLIMP = (0.9999, 0.9999, 0.001, 0.5, 2.0)
 TIMESTEP_S = 0.0002
 SETTLE_S = 4.0
+WELD_TORQUESCALE = 10.0  # the strut weld's rotation, 10x its default weight: 1e-3 deg -> 3e-7
 DAMPING = 50.0  # N.m.s/rad on every joint: settles without overshoot
 
 
@@ -80,11 +83,20 @@ def _lower_arm_and_upright(spec: mujoco.MjSpec, h: Hardpoints, tip: np.ndarray):
     _link(world, "tierod", p["tierod_chassis"], p["tierod_upright"] - p["tierod_chassis"], ball,
           mass=0.5)  # fmt: skip
     _close(spec, "tierod", p["tierod_upright"] - origin)
-    held = spec.add_equality(
-        name="lower_arm_angle", type=mujoco.mjtEq.mjEQ_JOINT, name1="lower_arm_joint",
-        objtype=mujoco.mjtObj.mjOBJ_JOINT,
-    )  # fmt: skip
-    held.solref, held.solimp = SOLREF, SOLIMP
+    # the jack: a point free in x and y, its height held, joined to the wheel centre
+    jack = world.add_body(name="jack", pos=p["wheel_centre"])
+    for name, axis in (("x", [1, 0, 0]), ("y", [0, 1, 0]), ("z", [0, 0, 1])):
+        jack.add_joint(
+            name=f"jack_{name}", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=axis, damping=DAMPING
+        )
+    jack.add_geom(type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[0.01, 0, 0], mass=0.1)
+    _close(spec, "jack", p["wheel_centre"] - origin)
+    for name, joint in (("lower_arm_angle", "lower_arm_joint"), ("wheel_travel", "jack_z")):
+        held = spec.add_equality(
+            name=name, type=mujoco.mjtEq.mjEQ_JOINT, name1=joint,
+            objtype=mujoco.mjtObj.mjOBJ_JOINT,
+        )  # fmt: skip
+        held.solref, held.solimp = SOLREF, SOLIMP
     return lower, upright
 
 
@@ -119,6 +131,7 @@ def macpherson(h: Hardpoints) -> mujoco.MjModel:
         objtype=mujoco.mjtObj.mjOBJ_BODY,
     )  # fmt: skip
     weld.data[:3] = 0.0  # at the tube's origin, the strut's lower point
+    weld.data[10] = WELD_TORQUESCALE
     weld.solref, weld.solimp = SOLREF, SOLIMP
     return spec.compile()
 
@@ -142,27 +155,48 @@ def double_wishbone(h: Hardpoints) -> mujoco.MjModel:
 
 @dataclass(frozen=True)
 class MujocoPose:
-    """The settled corner: travel (m, + up), camber and toe (deg, as the reference),
-    spring length (m), the largest loop-closure gap (m) and speed left (m/s or rad/s)."""
+    """The settled corner: travel (m, + up), camber, toe, caster and kingpin
+    inclination (deg, ``linkage.kinematics.angles_of``), spring length (m), the largest
+    loop-closure gap (m) and the speed left (m/s or rad/s)."""
 
     travel_m: float
     camber_deg: float
     toe_deg: float
+    caster_deg: float
+    kingpin_deg: float
     spring_length_m: float
     closure_m: float
     speed: float
 
 
-def settle(model: mujoco.MjModel, h: Hardpoints, angle_rad: float) -> MujocoPose:
-    """The corner's pose with the lower arm held at ``angle_rad`` from design."""
-    data = mujoco.MjData(model)
-    model.eq_data[model.equality("lower_arm_angle").id, 0] = angle_rad
+def settle(
+    model: mujoco.MjModel,
+    h: Hardpoints,
+    angle_rad: float | None = None,
+    *,
+    travel_m: float | None = None,
+    data: mujoco.MjData | None = None,
+) -> MujocoPose:
+    """The corner's pose with the lower arm held at ``angle_rad`` from design, or the
+    wheel centre at ``travel_m`` (m, + up: the jack holds its height, free across);
+    ``data``: a state to settle from (the previous pose of a sweep), else the design."""
+    if (angle_rad is None) == (travel_m is None):
+        raise ValueError("hold the lower arm's angle or the wheel's travel")
+    data = mujoco.MjData(model) if data is None else data
+    by_angle = angle_rad is not None
+    for name, active, value in (
+        ("lower_arm_angle", by_angle, angle_rad),
+        ("wheel_travel", not by_angle, travel_m),
+    ):
+        eq = model.equality(name).id
+        data.eq_active[eq] = active
+        if active:
+            model.eq_data[eq, 0] = value
     mujoco.mj_step(model, data, nstep=round(SETTLE_S / model.opt.timestep))
     mujoco.mj_forward(model, data)
     p = h.points
     centre = data.site("wheel_centre").xpos
-    spin = _unit(data.site("spin").xpos - centre)  # outward, as the reference reads it
-    y_out = h.side * spin[1]
+    spin = _unit(data.site("spin").xpos - centre)  # outward
 
     def point(body: str, name: str, origin: str) -> np.ndarray:
         b = data.body(body)
@@ -183,10 +217,18 @@ def settle(model: mujoco.MjModel, h: Hardpoints, angle_rad: float) -> MujocoPose
         gaps.append(
             data.site("strut_upright").xpos - point("upright", "strut_upright", "lower_arm_upright")
         )
+    low = data.body("upright").xpos
+    if h.template == "double_wishbone":
+        high = point("upright", "upper_arm_upright", "lower_arm_upright")
+    else:
+        high = p["strut_chassis"]
+    camber, toe, caster, kingpin = angles_of(spin, high - low, h.side)
     return MujocoPose(
         travel_m=float(centre[2] - p["wheel_centre"][2]),
-        camber_deg=float(np.degrees(np.arctan2(-spin[2], y_out))),
-        toe_deg=float(np.degrees(np.arctan2(spin[0], y_out))),
+        camber_deg=camber,
+        toe_deg=toe,
+        caster_deg=caster,
+        kingpin_deg=kingpin,
         spring_length_m=float(
             np.linalg.norm(data.site(springs[0]).xpos - data.site(springs[1]).xpos)
         ),

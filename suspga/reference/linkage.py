@@ -15,10 +15,8 @@ p' = c0 + t + R(w) (p - c0). Six equations fix it:
 
 Solved by ``scipy.optimize.least_squares`` (Levenberg-Marquardt, tolerances at machine
 precision) from the previous travel's pose; the residual is the closure error, below
-1e-12 m. SAE J670 conventions, the left corner (the right mirrors it, with the same
-signs): camber + top outward; toe + toe-in; caster + kingpin axis top rearward; kingpin
-inclination + top inward; travel + up. The kingpin axis runs from the lower ball joint to
-the upper one (double wishbone) or to the top mount (strut).
+1e-12 m. The quantities' definitions are ``suspga.linkage.kinematics.angles_of``'s (SAE J670),
+shared with the MuJoCo sweep: the reference checks the model, not the definitions.
 """
 
 from __future__ import annotations
@@ -30,18 +28,11 @@ from scipy.optimize import least_squares
 from scipy.spatial.transform import Rotation
 
 from suspga.linkage.hardpoints import Hardpoints
+from suspga.linkage.kinematics import GRADIENT_STEP_M, Kinematics, Locked, angles_of
 
+__all__ = ["CLOSURE_TOLERANCE_M", "Kinematics", "Locked", "Pose", "angles", "solve", "sweep"]
 CLOSURE_TOLERANCE_M = 1e-12
 LOCKED_M = 1e-9  # a closure error above this: the linkage cannot reach the travel
-
-
-class Locked(ValueError):
-    """The linkage cannot close at a travel (it locks or cannot reach it)."""
-
-    def __init__(self, travel_m: float, error_m: float):
-        super().__init__(f"the linkage cannot reach a travel of {travel_m * 1e3:+.1f} mm "
-                         f"(closure error {error_m:.2g} m)")  # fmt: skip
-        self.travel_m = travel_m
 
 
 @dataclass(frozen=True)
@@ -109,48 +100,13 @@ def solve(
     return pose, fit.x
 
 
-@dataclass(frozen=True)
-class Kinematics:
-    """A kinematic sweep: per travel (n,) each; angles in degrees, lengths in m.
-
-    Attributes:
-        travel_m: wheel-centre travel from design, + up.
-        camber_deg, toe_deg, caster_deg, kingpin_deg: the wheel's and the kingpin
-            axis's angles (SAE J670, see the module).
-        spring_length_m: between the spring's two points.
-        motion_ratio: -d(spring length)/d(travel): the spring's compression per unit
-            of wheel travel.
-        closure_error_m: the largest loop-closure residual of each pose.
-        camber_gain_deg_per_m, bump_steer_deg_per_m: d camber / d travel and d toe / d
-            travel at the design position (central difference of the sweep's own
-            solver, 1 mm each way).
-    """
-
-    travel_m: np.ndarray
-    camber_deg: np.ndarray
-    toe_deg: np.ndarray
-    caster_deg: np.ndarray
-    kingpin_deg: np.ndarray
-    spring_length_m: np.ndarray
-    motion_ratio: np.ndarray
-    closure_error_m: np.ndarray
-    camber_gain_deg_per_m: float
-    bump_steer_deg_per_m: float
-
-
 def angles(h: Hardpoints, pose: Pose) -> tuple[float, float, float, float]:
     """(camber, toe, caster, kingpin inclination) in degrees at a pose."""
     spin = pose.rotation @ np.array([0.0, h.side, 0.0])  # outward
-    y_out = h.side * spin[1]
-    camber = np.degrees(np.arctan2(-spin[2], y_out))
-    toe = np.degrees(np.arctan2(spin[0], y_out))
     top = "upper_arm_upright" if h.template == "double_wishbone" else None
     low = _place(h, pose, "lower_arm_upright")
     high = _place(h, pose, top) if top else h.points["strut_chassis"]
-    k = high - low
-    caster = np.degrees(np.arctan2(-k[0], k[2]))
-    kingpin = np.degrees(np.arctan2(-h.side * k[1], k[2]))
-    return float(camber), float(toe), float(caster), float(kingpin)
+    return angles_of(spin, high - low, h.side)
 
 
 def spring_length(h: Hardpoints, pose: Pose) -> float:
@@ -187,8 +143,9 @@ def sweep(h: Hardpoints, low_m: float, high_m: float, steps: int) -> Kinematics:
     length = np.array([spring_length(h, pose) for pose in poses])
     ratio = -np.gradient(length, travel) if steps > 1 else np.full(1, np.nan)
     _, x0 = solve(h, 0.0)
-    up, down = solve(h, 1e-3, x0)[0], solve(h, -1e-3, x0)[0]
-    gain = [(a - b) / 2e-3 for a, b in zip(angles(h, up), angles(h, down), strict=True)]
+    step = GRADIENT_STEP_M
+    up, down = solve(h, step, x0)[0], solve(h, -step, x0)[0]
+    gain = [(a - b) / (2 * step) for a, b in zip(angles(h, up), angles(h, down), strict=True)]
     return Kinematics(
         travel_m=travel,
         camber_deg=values[:, 0],
