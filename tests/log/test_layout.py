@@ -117,7 +117,12 @@ def test_tabs_group_the_plots_and_hold_every_one_once(name, parts):
     held = []
     for tab in tabs:
         ids = list(rectangles(tab["layout"], 0, 0, 1, 1, {}, {}))
-        assert 1 <= len(ids) <= foxglove_layout.PLOTS_PER_TAB, tab["title"]
+        assert ids, f"{tab['title']}: an empty tab"
+        assert len(ids) <= foxglove_layout.PLOTS_PER_TAB, (tab["title"], len(ids))
+        if tab["title"].lower().endswith("control"):  # a corner's control tab: its own plots
+            prefix = tab["title"].lower()[: -len("control")].strip().replace(" ", "_")
+            expected = f"Plot!{prefix + '_' if prefix else ''}control_"
+            assert all(i.startswith(expected) for i in ids), (tab["title"], ids)
         held += ids
     assert sorted(held) == sorted(f"Plot!{p.key}" for p in kind.plots)
     titles = [t["title"] for t in tabs]
