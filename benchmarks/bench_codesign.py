@@ -7,7 +7,9 @@ a passive damper, ks and cs as genes (cs over the semi-active settings' whole ra
 Each study's truth is found with the same evaluator: the passive one's landscape (a
 grid polished from its best local minima, ``suspga landscape``'s method), the
 semi-active one's a multi-start polish (``make_truth.multistart``: a scrambled Sobol
-sample, L-BFGS-B then the compass search from its best points). Then the GA runs as
+sample, L-BFGS-B then the compass search from its best points); both optima lie on a
+constraint's edge, so each is then refined by the edge search (COBYLA on the objective
+and its bounds, ``optim.polish.edge_search``) and the compass. Then the GA runs as
 users run it (the scenario's settings and stop rules) for each seed, and each final
 design is scored against its own study's truth: within 0.5 % or not.
 
@@ -29,8 +31,10 @@ from _timing import Report
 from make_truth import multistart
 
 import suspga
+from suspga.optim.polish import compass_search, edge_search
 from suspga.optim.problem import CachedObjective, DesignSpace
 from suspga.reference.landscape import landscape
+from suspga.ride.objectives import design_parts
 from suspga.sim.evaluation import Evaluator
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -56,7 +60,9 @@ def studies() -> dict[str, suspga.Scenario]:
 def truth(scen: suspga.Scenario, args) -> tuple[dict[str, float], float, int, str]:
     """The study's optimum: design, objective, simulations, method."""
     with Evaluator(scen) as ev:
-        problem = CachedObjective(ev.evaluate, DesignSpace.from_genes(scen.genes))
+        problem = CachedObjective(
+            ev.evaluate, DesignSpace.from_genes(scen.genes), parts=design_parts(scen.objective)
+        )
         if len(scen.genes) == 2:
             land = landscape(problem, grid=args.grid)
             x, f = land.optimum, land.optimum_objective
@@ -64,6 +70,10 @@ def truth(scen: suspga.Scenario, args) -> tuple[dict[str, float], float, int, st
         else:
             x, f = multistart(problem, args.sample, args.starts)
             method = f"multi-start: Sobol {args.sample}, polish from the best {args.starts}"
+        # the optimum sits on a constraint's edge: the edge search from it, then the compass
+        x, f = edge_search(problem, x, f, step=0.02, min_step=1e-5, max_simulations=2000)
+        x, f = compass_search(problem, x, f, step=0.001, min_step=1e-6, diagonals=True)
+        method += ", then the edge search and the compass from its best"
         sims = problem.simulations
     return {g.name: float(v) for g, v in zip(scen.genes, x, strict=True)}, f, sims, method
 

@@ -26,6 +26,7 @@ from suspga.optim.pareto import FrontStats, ParetoResult, Penalised, run_nsga2
 from suspga.optim.pareto_spec import ParetoSpec
 from suspga.optim.problem import CachedObjective, DesignSpace
 from suspga.optim.termination import GenerationStats, StopRequest, StopRule
+from suspga.ride.objectives import design_parts
 from suspga.sim.evaluation import Evaluator
 from suspga.sim.executors import make_executor
 from suspga.vehicles.base import Responses
@@ -140,7 +141,7 @@ def _session(
     with Evaluator(scen, threads=threads, stop=stop_request) as evaluator:
         pool = make_executor(executor, scen, evaluator)
         space = DesignSpace.from_genes(scen.genes)
-        problem = CachedObjective(pool.evaluate, space)
+        problem = CachedObjective(pool.evaluate, space, parts=design_parts(scen.objective))
         log = None
         try:
             resolved = settings(pool.width)

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from suspga.optim.ga import GAParams, GAState, GeneticAlgorithm, children, is_wide
-from suspga.optim.polish import compass_certifies, compass_search
+from suspga.optim.polish import compass_certifies, compass_search, edge_search, on_edge
 from suspga.optim.problem import CachedObjective
 from suspga.optim.termination import (
     Converged,
@@ -90,6 +90,7 @@ STOP_DEFAULTS = {
 
 POLISH_STEP, POLISH_MIN_STEP = 0.02, 0.001  # of each gene's range (GAParams.polish)
 POLISH_DIAGONALS = True  # the polish also steps across gene pairs (compass_search)
+EDGE_MIN_STEP = 1e-4  # the edge search's last trust radius, of each gene's range
 # a run the user or a budget cut short ends where it stopped, unpolished
 POLISHED_STOPS = ("stalled", "converged", "model_converged", "max_generations")
 
@@ -223,10 +224,8 @@ def run_ga(
         step = POLISH_MIN_STEP if reason == "model_converged" else POLISH_STEP
         # the generation limit bounds the polish too: at most the simulations the
         # limit allows the GA itself, so a short run stays short
-        best_x, best_f = _polish(
-            problem, params.batch, best_x, best_f, step=step,
-            max_simulations=_budget(history, params),
-        )  # fmt: skip
+        best_x, best_f = _final_polish(problem, params.batch, best_x, best_f, step,
+                                       _budget(history, params))  # fmt: skip
         ga.adopt(best_x, best_f)
         record(polish=True)
     return GAResult(
@@ -266,6 +265,34 @@ def _polish(
         rounds=rounds,
         max_simulations=max_simulations,
     )
+
+
+def _final_polish(
+    problem: CachedObjective, batch: int, x: np.ndarray, f: float, step: float, budget: int
+) -> tuple[np.ndarray, float]:
+    """The polish after the stop, at most ``budget`` new simulations: on a constraint's
+    edge (``polish.on_edge``) the edge search first, which follows the edge where the
+    compass's axes and diagonals leave it, and the compass from its end at its finest
+    step only (the edge search has converged there); else the compass from ``step``,
+    then the edge search if that ends on an edge (the compass walks onto an edge and
+    stalls where it curves)."""
+    first = problem.simulations
+
+    def left() -> int:
+        return budget - (problem.simulations - first)
+
+    searched = on_edge(problem, x)
+    if searched:
+        x, f = edge_search(problem, x, f, step=POLISH_STEP, min_step=EDGE_MIN_STEP,
+                           max_simulations=left())  # fmt: skip
+        step = POLISH_MIN_STEP
+    x_compass, f_compass = _polish(problem, batch, x, f, step=step, max_simulations=left())
+    moved = f_compass < f
+    x, f = x_compass, f_compass
+    if (moved or not searched) and on_edge(problem, x):
+        x, f = edge_search(problem, x, f, step=POLISH_STEP, min_step=EDGE_MIN_STEP,
+                           max_simulations=left())  # fmt: skip
+    return x, f
 
 
 def _budget(history: Sequence[GenerationStats], params: GAParams) -> int:

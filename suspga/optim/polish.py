@@ -130,3 +130,79 @@ def _lengths(h: float, longer: int, m: int, min_step: float) -> np.ndarray:
     if m >= 4 and len(halvings) > m:
         return np.geomspace(halvings[0], halvings[-1], m)
     return halvings[:m]
+
+
+EDGE = 0.02  # a bound within this relative distance of the best is on its edge
+
+
+def on_edge(problem: CachedObjective, x: np.ndarray) -> bool:
+    """Whether a design (d,) of a constrained objective sits on a constraint's edge:
+    some bound within EDGE (relative) of being violated, or violated."""
+    if problem.parts is None:
+        return False
+    _, bounds = problem.split(x)
+    return bool(bounds.size and bounds.max() > -EDGE)
+
+
+def edge_search(
+    problem: CachedObjective,
+    start: np.ndarray,
+    f_start: float,
+    *,
+    step: float,
+    min_step: float,
+    max_simulations: int,
+    rtol: float = 1e-5,
+) -> tuple[np.ndarray, float]:
+    """A constrained local search from a design on a constraint's edge: COBYLA
+    (``scipy.optimize.minimize``, linear models of the objective before its penalty
+    and of each bound's relative violation, ``CachedObjective.parts``) in normalised
+    coordinates, from a trust radius of ``step`` down to ``min_step`` of each gene's
+    range, one design per call, at most ``max_simulations`` new ones; run again from
+    where it ended while that improves the best by more than ``rtol`` of it. A compass
+    search on the penalised objective stalls where the edge curves (every step along
+    an axis or a diagonal leaves it, and the penalty's cliff refuses it); COBYLA's
+    models of the bounds follow it. COBYLA may end a hair outside a bound, so the
+    answer is the best *penalised* design it evaluated (or ``start``).
+
+    Returns:
+        (the best genes, their objective), as :func:`compass_search`.
+    """
+    from scipy.optimize import minimize
+
+    space = problem.space
+    best: list = [np.array(start, dtype=float), float(f_start)]
+    first = problem.simulations
+
+    class Spent(Exception):
+        """The search's simulations are used up."""
+
+    def design(u: np.ndarray) -> np.ndarray:
+        x = space.denormalise(np.clip(u, 0.0, 1.0))
+        if problem.lookup(x) is None and problem.simulations - first >= max_simulations:
+            raise Spent
+        f = float(problem(x[None])[0])
+        if f < best[1]:
+            best[:] = [x, f]
+        return x
+
+    def value(u: np.ndarray) -> float:
+        return problem.split(design(u))[0]
+
+    def slack(u: np.ndarray) -> np.ndarray:
+        return -problem.split(design(u))[1]
+
+    try:
+        while True:  # COBYLA again from its end while that gains (a curved valley)
+            f_before = best[1]
+            minimize(
+                value, space.normalise(best[0]), method="COBYLA",
+                constraints=[{"type": "ineq", "fun": slack}],
+                bounds=[(0.0, 1.0)] * space.dim,
+                options={"rhobeg": step, "tol": min_step, "maxiter": 100 * space.dim},
+            )  # fmt: skip
+            if not best[1] < f_before - rtol * abs(f_before):
+                break
+    except Spent:
+        pass
+    return best[0], best[1]

@@ -83,6 +83,9 @@ class CachedObjective:
             ``objective``, and ``failure``); normally ``Evaluator.evaluate``.
         space: the design space.
         listeners: called with the list of :class:`Record` of every call.
+        parts: a design's metrics -> (its objective before the penalty, its constraint
+            bounds' relative violations (m,), <= 0 where met), for a constrained
+            objective (``ride.objectives.parts``); None without constraints.
 
     Counters: ``evaluations`` requested, ``simulations`` run, ``rounds`` the calls
     that simulated anything (sequential evaluation rounds: a cluster's round trips).
@@ -91,6 +94,7 @@ class CachedObjective:
     evaluate: Callable[[list[dict[str, float]]], object]
     space: DesignSpace
     listeners: list[Callable[[list[Record]], None]] = field(default_factory=list)
+    parts: Callable[[Mapping[str, float]], tuple[float, np.ndarray]] | None = None
     evaluations: int = 0
     simulations: int = 0
     rounds: int = 0
@@ -154,6 +158,13 @@ class CachedObjective:
             return None
         key = min(self._cache, key=lambda k: self._cache[k][0])
         return np.frombuffer(key, dtype=float).copy()
+
+    def split(self, x: np.ndarray) -> tuple[float, np.ndarray]:
+        """One design (d,)'s objective before its penalty and its constraints' relative
+        violations (m,) (:attr:`parts`), evaluated through the cache like any call."""
+        self(np.asarray(x, dtype=float)[None])
+        _, metrics, _ = self.lookup(x)
+        return self.parts(metrics)
 
     def lookup(self, x: np.ndarray) -> tuple[float, dict[str, float], str | None] | None:
         """The cached (objective, metrics, failure) of one design, if evaluated."""

@@ -109,8 +109,30 @@ OBJECTIVES: dict[str, Callable[[Mapping[str, np.ndarray], ObjectiveSpec], np.nda
 
 def objective(metrics: Mapping[str, np.ndarray], spec: ObjectiveSpec) -> np.ndarray:
     """The objective of a batch, (n,); +inf where any metric it uses is NaN."""
-    values = np.asarray(OBJECTIVES[spec.kind](metrics, spec), dtype=float)
+    values, bounds = parts(metrics, spec)
     if spec.constraints:
-        excess = np.maximum(violations(metrics, spec.constraints, len(values)), 0.0)
-        values = values + PENALTY * excess.sum(axis=1)
+        values = values + PENALTY * np.maximum(bounds, 0.0).sum(axis=1)
     return np.where(np.isnan(values), np.inf, values)
+
+
+def parts(metrics: Mapping[str, np.ndarray], spec: ObjectiveSpec) -> tuple[np.ndarray, np.ndarray]:
+    """The objective of a batch before its penalty, (n,), and each constraint bound's
+    relative violation (:func:`violations`, <= 0 where met), (n, bounds): what a
+    constrained local search (``optim.polish.edge_search``) takes apart."""
+    values = np.asarray(OBJECTIVES[spec.kind](metrics, spec), dtype=float)
+    return values, violations(metrics, spec.constraints, len(values))
+
+
+def design_parts(
+    spec: ObjectiveSpec,
+) -> Callable[[Mapping[str, float]], tuple[float, np.ndarray]] | None:
+    """One design's :func:`parts` from its metrics (name -> value): (objective before
+    the penalty, bound violations (m,)); None for an objective without constraints."""
+    if not spec.constraints:
+        return None
+
+    def one(metrics: Mapping[str, float]) -> tuple[float, np.ndarray]:
+        values, bounds = parts({k: np.array([v]) for k, v in metrics.items()}, spec)
+        return float(values[0]), bounds[0]
+
+    return one
