@@ -45,6 +45,16 @@ FORCE = ("force (N)", PHYSICAL_LIMITS["N"])
 MAX_TABLE_POINTS = 10_000
 
 
+# the kinds whose corners take nonlinear components (each has its nonlinear reference,
+# ``reference.nonlinear``); the seat car's corner takes only a controller
+COMPONENT_KINDS = ("quarter_car", "half_car", "full_car")
+
+
+def component_corners(kind: Any) -> tuple[Any, ...]:
+    """The kind's corners that nonlinear components may attach to."""
+    return kind.corners if kind.name in COMPONENT_KINDS else ()
+
+
 def section_keys(corners: tuple[Any, ...]) -> set[str]:
     """Every ``vehicle:`` key the components of a kind's corners may use."""
     return {c.prefix + s for c in corners for s in SECTIONS}

@@ -25,7 +25,7 @@ from suspga.errors import InputError
 # the lqr weights nest under ``weights:`` (their genes are ``weight_<name>``)
 KEYS = {"law", "rate_hz", "delay_s", "weights"} | (set(CONTROL_PARAMETERS) - set(WEIGHTS.values()))
 # the kinds with a controlled reference
-CONTROLLED_KINDS = ("quarter_car", "half_car", "full_car")
+CONTROLLED_KINDS = ("quarter_car", "quarter_car_seat", "half_car", "full_car")
 TIMESTEP_TOLERANCE = 1e-6  # relative: a rate or a delay this close is whole timesteps
 
 

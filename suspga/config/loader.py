@@ -21,7 +21,12 @@ from typing import Any
 import yaml
 
 from suspga.config.checks import check_run
-from suspga.config.components import SECTION_OF, read_corners, section_keys
+from suspga.config.components import (
+    SECTION_OF,
+    component_corners,
+    read_corners,
+    section_keys,
+)
 from suspga.config.control import check_control, control_keys, read_control
 from suspga.config.designs import parameter_value, read_design
 from suspga.config.optimisers import ALGORITHMS, read_ga, read_objective, read_pareto
@@ -136,13 +141,13 @@ def from_mapping(data: Any, *, file: str = "<memory>", base_dir: Path = Path()) 
         top.raw("vehicle", {}),
         file,
         "vehicle",
-        {"model", *control_keys(kind.corners), *by_key, *section_keys(kind.corners)},
+        {"model", *control_keys(kind.corners), *by_key, *section_keys(component_corners(kind))},
     )
     base = dict(kind.defaults)
     for key, p in by_key.items():
         if veh.has(key):
             base[p.name] = parameter_value(veh, key, veh.raw(key), p)
-    chosen, component_values = read_corners(veh, kind.corners, base_dir)
+    chosen, component_values = read_corners(veh, component_corners(kind), base_dir)
     base.update(component_values)
     controls = read_control(veh, kind, base, dict(chosen))
     kind = control.compose(compose(kind, chosen), controls)

@@ -18,7 +18,8 @@ along the extension, zg_i the road under tyre i (on wheel coordinate w_i)::
     F = -c e'                      (semi-active, c the held command)
     F = a,  a' = (u - a) / tau     (active with a lag, u the held command; F = u without)
 
-The quarter car: q = [x_s, x_w], b = [1, 0]. The half car: q = [z, theta, zf, zr]
+The quarter car: q = [x_s, x_w], b = [1, 0] (with a seat: q = [x_s, x_w, x_seat],
+b = [1, 0, 0]). The half car: q = [z, theta, zf, zr]
 (pitch nose down), b = [1, -a, 0, 0] at the front and [1, b, 0, 0] at the rear; the
 full car: q = [z, theta, phi, four wheels], b = [1, -x, y, 0, ...] at a corner (x, y)
 from the CG, each side's tyres on their track. Rear tyres run a + b behind the front,
@@ -41,6 +42,7 @@ from suspga.reference.nonlinear import _elevation, road_kinks_s
 from suspga.vehicles import half_car as hc
 from suspga.vehicles.base import GRAVITY_MPS2
 from suspga.vehicles.quarter_car import QuarterCarResponses
+from suspga.vehicles.quarter_car_seat import SeatCarResponses
 
 
 @dataclass(frozen=True)
@@ -245,6 +247,49 @@ def _sensed(y, out, idx, dt, n, corner, law, tyres, zg_now, lags, j, held) -> Se
     )
 
 
+def _one_wheel(
+    params: Mapping[str, float],
+    spec: ControlSpec,
+    road: Any,
+    speed_mps: float,
+    time_s: np.ndarray,
+    seat: bool,
+) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
+    """One controlled corner on one wheel (q = [x_s, x_w], and x_seat on its cushion
+    over the body with ``seat``): the engine's run and the responses fields the quarter
+    car and the seat car share."""
+    ks, kt, ct, ms, mus = (params[key] for key in ("ks", "kt", "ct", "ms", "mus"))
+    cs = params.get("cs", 0.0)
+    masses = [ms, mus] + ([params["m_seat"]] if seat else [])
+    n = len(masses)
+    suspension = np.array([1.0, -1.0, 0.0][:n])  # x_s - x_w
+    k = ks * np.outer(suspension, suspension)
+    c = cs * np.outer(suspension, suspension)
+    k[1, 1] += kt
+    c[1, 1] += ct
+    if seat:
+        cushion = np.array([-1.0, 0.0, 1.0])  # x_seat - x_s
+        k += params["ks_seat"] * np.outer(cushion, cushion)
+        c += params["cs_seat"] * np.outer(cushion, cushion)
+    body = np.eye(n)[0]
+    corner = ControlledCorner("", spec, body, 0)
+    r = run(np.diag(masses), c, k, [Tyre(1, kt, ct)], [corner], params, road, speed_mps, time_s)
+    q, v = r["q"], r["v"]
+    common = {
+        "time_s": np.asarray(time_s),
+        "timestep_s": float(time_s[1] - time_s[0]),
+        "body_disp_m": q[None, :, 0],
+        "wheel_disp_m": q[None, :, 1],
+        "body_accel_mps2": r["acc"][None, :, 0],
+        "susp_travel_m": (q[:, 0] - q[:, 1])[None],
+        "tire_force_n": (kt * (r["zg"][:, 0] - q[:, 1]) + ct * (r["zgd"][:, 0] - v[:, 1]))[None],
+        "static_tire_force_n": np.array([sum(masses) * GRAVITY_MPS2]),
+        "failure": (None,),
+        "susp_velocity_mps": (v[:, 0] - v[:, 1])[None],
+    }
+    return r, common
+
+
 def quarter_car(
     params: Mapping[str, float],
     spec: ControlSpec,
@@ -255,26 +300,27 @@ def quarter_car(
     """One controlled quarter car (q = [x_s, x_w]) over ``road``: its responses, with
     the controlled corner's force, command (in force from each time on) and extension
     rate; the body's acceleration over each step, as the simulator measures it."""
-    ks, kt, ct, ms, mus = (params[key] for key in ("ks", "kt", "ct", "ms", "mus"))
-    cs = params.get("cs", 0.0)
-    m = np.diag([ms, mus])
-    k = np.array([[ks, -ks], [-ks, ks + kt]])
-    c = np.array([[cs, -cs], [-cs, cs + ct]])
-    corner = ControlledCorner("", spec, np.array([1.0, 0.0]), 0)
-    r = run(m, c, k, [Tyre(1, kt, ct)], [corner], params, road, speed_mps, time_s)
-    q, v = r["q"], r["v"]
-    tyre = kt * (r["zg"][:, 0] - q[:, 1]) + ct * (r["zgd"][:, 0] - v[:, 1])
-    passive = QuarterCarResponses(
-        time_s=np.asarray(time_s),
-        timestep_s=float(time_s[1] - time_s[0]),
-        body_disp_m=q[None, :, 0],
-        wheel_disp_m=q[None, :, 1],
-        body_accel_mps2=r["acc"][None, :, 0],
-        susp_travel_m=(q[:, 0] - q[:, 1])[None],
-        tire_force_n=tyre[None],
-        static_tire_force_n=np.array([(ms + mus) * GRAVITY_MPS2]),
-        failure=(None,),
-        susp_velocity_mps=(v[:, 0] - v[:, 1])[None],
+    r, common = _one_wheel(params, spec, road, speed_mps, time_s, seat=False)
+    return _with_corners(QuarterCarResponses(**common), r, [("", spec)])
+
+
+def seat_car(
+    params: Mapping[str, float],
+    spec: ControlSpec,
+    road: Any,
+    speed_mps: float,
+    time_s: np.ndarray,
+) -> Any:
+    """One controlled quarter car with a seat (q = [x_s, x_w, x_seat], the cushion
+    between body and seat) over ``road``: its responses with the controlled corner's
+    force, command and extension rate (the controller senses the body, not the seat)."""
+    r, common = _one_wheel(params, spec, road, speed_mps, time_s, seat=True)
+    q = r["q"]
+    passive = SeatCarResponses(
+        **common,
+        seat_disp_m=q[None, :, 2],
+        seat_accel_mps2=r["acc"][None, :, 2],
+        seat_travel_m=(q[:, 2] - q[:, 0])[None],
     )
     return _with_corners(passive, r, [("", spec)])
 
@@ -376,7 +422,7 @@ def _with_corners(passive: Any, r: Mapping[str, np.ndarray], controls: Sequence)
 
 
 def scenario_metrics(scen: Any, design: Mapping[str, float]) -> dict[str, float]:
-    """Every metric of one design of a controlled quarter-car or half-car scenario,
+    """Every metric of one design of a controlled scenario (any controlled kind),
     from the reference (the scenario's road and grid, its first speed)."""
     params = scen.parameters(design)
     time_s = scen.road_input().time_s
@@ -385,7 +431,8 @@ def scenario_metrics(scen: Any, design: Mapping[str, float]) -> dict[str, float]
         responses = car(params, scen.kind.controls, scen.road, scen.speed_mps, time_s)
     else:
         (_, spec), *_ = scen.kind.controls
-        responses = quarter_car(params, spec, scen.road, scen.speed_mps, time_s)
+        car = seat_car if scen.kind.name == "quarter_car_seat" else quarter_car
+        responses = car(params, spec, scen.road, scen.speed_mps, time_s)
     metrics = scen.kind.ride_metrics(responses, [params], body_freq=scen.body_freq)
     return {k: float(v[0]) for k, v in metrics.items()}
 

@@ -12,7 +12,7 @@ MJCF: ``mjcf/quarter_car_seat/`` (the quarter car's names plus body ``seat`` on 
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -37,6 +37,7 @@ from suspga.vehicles.base import (
     registry,
     second_order_state_space,
 )
+from suspga.vehicles.components import sensor_fields
 
 PARAMETERS = registry(
     *qc.PARAMETERS.values(),
@@ -74,6 +75,8 @@ class SeatCarResponses(BatchRows):
         tire_force_n: tyre force change from the static load, N.
         static_tire_force_n: (n,) static tyre load, N.
         failure: per design, ``None`` or why its rollout is not usable.
+        susp_velocity_mps, tire_load_n, damper_force_n, spring_force_n, stop_force_n:
+            the corner's fields as the quarter car's (None unless recorded).
     """
 
     time_s: np.ndarray
@@ -88,6 +91,11 @@ class SeatCarResponses(BatchRows):
     tire_force_n: np.ndarray
     static_tire_force_n: np.ndarray
     failure: tuple[str | None, ...]
+    susp_velocity_mps: np.ndarray | None = None
+    tire_load_n: np.ndarray | None = None
+    damper_force_n: np.ndarray | None = None
+    spring_force_n: np.ndarray | None = None
+    stop_force_n: np.ndarray | None = None
 
 
 def extract(r: Readout) -> SeatCarResponses:
@@ -106,7 +114,18 @@ def extract(r: Readout) -> SeatCarResponses:
         tire_force_n=qc.dynamic_tire_force(r),
         static_tire_force_n=r.static_force_n[:, 0],
         failure=r.failure,
+        **sensor_fields(r, CORNERS),
     )
+
+
+# the suspension between body and wheel, the quarter car's (where a controller attaches;
+# its spring carries the body and the seat)
+CORNERS = (
+    replace(
+        qc.CORNERS[0],
+        static_load=lambda values: (values["ms"] + values["m_seat"]) * GRAVITY_MPS2,
+    ),
+)
 
 
 def ride_metrics(
@@ -258,4 +277,5 @@ KIND = Kind(
     rig=rig,
     population_axes=qc.KIND.population_axes,
     comparison=qc.HARDER,
+    corners=CORNERS,
 )
