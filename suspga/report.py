@@ -364,14 +364,22 @@ def hypervolume_figure(record: RunRecord, path: Path) -> None:
 
 def kinematics_figure(k: Any, title: str, path: Path) -> None:
     """A corner's kinematic curves over its travel: camber and toe, caster and kingpin
-    inclination, spring length and motion ratio (``suspga.linkage.kinematics``)."""
-    fig, axes = plt.subplots(1, 3, figsize=(13, 4.2), constrained_layout=True)
-    mm = k.travel_m * 1e3
-    pairs = (
+    inclination, spring length and motion ratio (``suspga.linkage.kinematics``), and
+    with a tyre radius the roll centre's height and the scrub radius."""
+    pairs = [
         (("camber_deg", "camber"), ("toe_deg", "toe (+ in)"), "angle (deg)"),
         (("caster_deg", "caster"), ("kingpin_deg", "kingpin inclination"), "angle (deg)"),
         (("spring_length_m", "spring length (m)"), ("motion_ratio", "motion ratio (-)"), None),
+    ]
+    if k.tyre_radius_m is not None:
+        pairs.append(
+            (("roll_centre_height_m", "roll centre height (m)"),
+             ("scrub_radius_m", "scrub radius (m)"), None)
+        )  # fmt: skip
+    fig, axes = plt.subplots(
+        1, len(pairs), figsize=(4.4 * len(pairs), 4.2), constrained_layout=True
     )
+    mm = k.travel_m * 1e3
     for ax, (first, second, unit) in zip(axes, pairs, strict=True):
         ax.plot(mm, getattr(k, first[0]), label=first[1])
         if unit is None:  # length and ratio: two axes

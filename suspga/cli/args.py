@@ -191,7 +191,8 @@ def build_parser() -> argparse.ArgumentParser:
         "kinematics",
         help="a linkage corner's kinematics (K&C) sweep in MuJoCo",
         description="Camber, toe, caster, kingpin inclination, spring length and motion "
-        "ratio of a linkage corner (Chrono::Vehicle JSON or YAML hardpoints) over its "
+        "ratio (and, given the tyre's radius, the roll centre's height, scrub radius and "
+        "trail) of a linkage corner (Chrono::Vehicle JSON or YAML hardpoints) over its "
         "wheel travel, the chassis fixed; camber gain and bump steer at design.",
     )
     kin.add_argument("file", type=Path, help="hardpoints: Chrono JSON or YAML")
@@ -200,6 +201,11 @@ def build_parser() -> argparse.ArgumentParser:
         help="wheel-centre travel from design, m, + up (default -0.08 0.08)",
     )  # fmt: skip
     kin.add_argument("--steps", type=int, default=17, help="travels in the sweep (default 17)")
+    kin.add_argument(
+        "--tyre-radius", type=float, metavar="M",
+        help="the tyre's loaded radius, m, for the roll centre, scrub radius and trail "
+        "(default: the file's tyre_radius)",
+    )  # fmt: skip
     kin.add_argument("--json", action="store_true", help="print one JSON object")
     kin.add_argument("--plot", type=Path, metavar="PNG", help="write the curves")
 

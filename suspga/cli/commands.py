@@ -599,8 +599,11 @@ def cmd_kinematics(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
     if args.plot is not None:
         _check_output(args.plot, "--plot")
     corner = hardpoints.load(args.file)
+    radius = corner.tyre_radius_m
+    if args.tyre_radius is not None:
+        radius = hardpoints.check_tyre_radius(args.tyre_radius, "--tyre-radius", "")
     try:
-        k = kinematics.sweep(corner, low, high, args.steps)
+        k = kinematics.sweep(corner, low, high, args.steps, radius)
     except kinematics.Locked as exc:
         raise InputError(str(exc), file=str(args.file)) from None
     if args.plot is not None:
@@ -609,19 +612,34 @@ def cmd_kinematics(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
 
     def table(out: IO[str]) -> None:
         out.write(f"{args.file} ({corner.template}), chassis fixed\n")
+        ground = k.tyre_radius_m is not None
         out.write(f"{'travel mm':>10}{'camber':>9}{'toe':>9}{'caster':>9}{'kingpin':>9}"
-                  f"{'spring mm':>11}{'MR':>8}\n")  # fmt: skip
+                  f"{'spring mm':>11}{'MR':>8}")  # fmt: skip
+        out.write(f"{'RC mm':>9}{'scrub mm':>10}{'trail mm':>10}\n" if ground else "\n")
         for i in range(len(k.travel_m)):
             out.write(
                 f"{k.travel_m[i] * 1e3:10.1f}{k.camber_deg[i]:9.3f}{k.toe_deg[i]:9.3f}"
                 f"{k.caster_deg[i]:9.3f}{k.kingpin_deg[i]:9.3f}"
-                f"{k.spring_length_m[i] * 1e3:11.2f}{k.motion_ratio[i]:8.4f}\n"
+                f"{k.spring_length_m[i] * 1e3:11.2f}{k.motion_ratio[i]:8.4f}"
             )
+            if ground:
+                out.write(
+                    f"{k.roll_centre_height_m[i] * 1e3:9.1f}{k.scrub_radius_m[i] * 1e3:10.1f}"
+                    f"{k.trail_m[i] * 1e3:10.1f}"
+                )
+            out.write("\n")
         out.write(
             f"at design: camber gain {k.camber_gain_deg_per_m:.2f} deg/m, bump steer "
             f"{k.bump_steer_deg_per_m:.2f} deg/m (angles in deg; camber + top out, "
             "toe + in)\n"
         )
+        if ground:
+            out.write(
+                f"roll centre {k.roll_centre_height_design_m * 1e3:.1f} mm above the ground "
+                f"at design (tyre radius {k.tyre_radius_m:g} m)\n"
+            )
+        else:
+            out.write("roll centre, scrub radius, trail: give --tyre-radius (m)\n")
 
     emit(out, payload, as_json=args.json, table=table)
     return 0

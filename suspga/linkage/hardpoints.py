@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import json
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -84,18 +84,23 @@ class Hardpoints:
         points: point name (:data:`POINTS`) -> (3,) position, m.
         source: the file they came from.
         side: +1 for the left corner (as given), -1 for its mirror.
+        tyre_radius_m: the tyre's loaded radius (m; YAML ``tyre_radius``), for the
+            ground quantities of a sweep (roll centre, scrub radius, trail); None if
+            the file gives none (Chrono's suspension JSON does not: its tyre is a file
+            of its own).
     """
 
     template: str
     points: Mapping[str, np.ndarray]
     source: str = "<memory>"
     side: float = 1.0
+    tyre_radius_m: float | None = None
 
     def mirrored(self) -> Hardpoints:
         """The right corner: every point mirrored in y."""
         flip = np.array([1.0, -1.0, 1.0])
         points = {k: v * flip for k, v in self.points.items()}
-        return Hardpoints(self.template, points, self.source, -self.side)
+        return replace(self, points=points, side=-self.side)
 
     def moved(self, changes: Mapping[str, float]) -> Hardpoints:
         """The hardpoints with coordinates changed: ``{"tierod_chassis.z": 0.06}``."""
@@ -107,7 +112,7 @@ class Hardpoints:
                     "not a hardpoint coordinate (name.x, .y or .z)", file=self.source, key=dotted
                 )
             points[name]["xyz".index(axis)] = float(value)
-        return Hardpoints(self.template, points, self.source, self.side)
+        return replace(self, points=points)
 
 
 def load(path: str | Path) -> Hardpoints:
@@ -136,7 +141,26 @@ def load(path: str | Path) -> Hardpoints:
     raw = data.get("points")
     if not isinstance(raw, dict):
         raise InputError("must be a mapping of point -> [x, y, z]", file=source, key="points")
-    return _checked(template, raw, source)
+    unknown = sorted(set(data) - {"template", "points", "tyre_radius"})
+    if unknown:
+        raise InputError("unknown key (template, points, tyre_radius)", file=source,
+                         key=str(unknown[0]))  # fmt: skip
+    radius = data.get("tyre_radius")
+    if radius is not None:
+        radius = check_tyre_radius(radius, source, "tyre_radius")
+    return replace(_checked(template, raw, source), tyre_radius_m=radius)
+
+
+MAX_TYRE_RADIUS_M = 2.0
+
+
+def check_tyre_radius(value: Any, source: str, key: str) -> float:
+    """A tyre's loaded radius (m): a positive finite number up to MAX_TYRE_RADIUS_M."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise InputError("must be a number (m)", file=source, key=key)
+    if not (np.isfinite(value) and 0 < value <= MAX_TYRE_RADIUS_M):
+        raise InputError(f"must lie within 0 and {MAX_TYRE_RADIUS_M:g} m", file=source, key=key)
+    return float(value)
 
 
 def _from_chrono(data: Any, source: str) -> tuple[str, dict[str, Any]]:

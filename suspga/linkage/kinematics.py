@@ -8,7 +8,7 @@ mount (strut); the motion ratio -d(spring length)/d(travel)."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import mujoco
 import numpy as np
@@ -31,6 +31,53 @@ def angles_of(spin: np.ndarray, kingpin: np.ndarray, side: float) -> tuple[float
     return float(camber), float(toe), float(caster), float(inclination)
 
 
+def at_ground(
+    centre: np.ndarray,
+    spin: np.ndarray,
+    low: np.ndarray,
+    high: np.ndarray,
+    radius_m: float,
+    side: float,
+) -> tuple[np.ndarray, float, float]:
+    """Where the wheel meets the ground, and the kingpin axis's offsets there: (the
+    contact point (3,): ``radius_m`` below the wheel centre in the wheel's plane, the
+    scrub radius (m, + where the kingpin axis meets the ground inboard of the contact
+    point), the mechanical trail (m, + where it meets the ground ahead of it)). The
+    ground is the horizontal plane through the contact point; ``spin`` the outward
+    spin axis (3,), ``low`` and ``high`` (3,) two points of the kingpin axis."""
+    down = np.array([0.0, 0.0, -1.0])
+    down = down - (down @ spin) * spin / (spin @ spin)
+    contact = centre + radius_m * down / np.linalg.norm(down)
+    axis = high - low
+    meets = low + (contact[2] - low[2]) / axis[2] * axis
+    return contact, float(side * (contact[1] - meets[1])), float(meets[0] - contact[0])
+
+
+def roll_centre_height(contact_y: np.ndarray, dy_dz: np.ndarray) -> np.ndarray:
+    """The kinematic roll centre's height above the ground (m), from the contact point's
+    lateral position y (m, the vehicle's centre plane at y = 0) and its lateral motion
+    per unit of its vertical motion: in the front view the instant centre lies on the
+    line through the contact point normal to its path, which meets the centre plane at
+    y dy/dz above the contact point (either side, the same sign)."""
+    return contact_y * dy_dz
+
+
+def ground_rows(
+    contacts: np.ndarray, at_design: tuple[np.ndarray, np.ndarray]
+) -> tuple[np.ndarray, float]:
+    """The roll centre's height over a sweep (n,) from its contact points (n, 3) (the
+    derivative along the sweep; a sweep of one travel gives NaN), and at the design
+    from the contact points (3,) a step below and above it."""
+    if len(contacts) > 1:
+        slope = np.gradient(contacts[:, 1], contacts[:, 2])
+    else:
+        slope = np.full(1, np.nan)
+    below, above = at_design
+    middle = (below + above) / 2
+    design = roll_centre_height(middle[1], (above[1] - below[1]) / (above[2] - below[2]))
+    return roll_centre_height(contacts[:, 1], slope), float(design)
+
+
 @dataclass(frozen=True)
 class Kinematics:
     """A kinematic sweep: per travel (n,) each; angles in degrees, lengths in m.
@@ -43,6 +90,11 @@ class Kinematics:
         closure_error_m: the largest loop-closure gap of each pose.
         camber_gain_deg_per_m, bump_steer_deg_per_m: d camber / d travel and d toe /
             d travel at the design position (central difference, 5 mm each way).
+        tyre_radius_m: the loaded radius the ground quantities take (None: not given,
+            and they are None).
+        roll_centre_height_m, scrub_radius_m, trail_m: per travel (:func:`at_ground`,
+            :func:`roll_centre_height`), m.
+        roll_centre_height_design_m: the roll centre's height at the design position.
     """
 
     travel_m: np.ndarray
@@ -55,6 +107,11 @@ class Kinematics:
     closure_error_m: np.ndarray
     camber_gain_deg_per_m: float
     bump_steer_deg_per_m: float
+    tyre_radius_m: float | None = None
+    roll_centre_height_m: np.ndarray | None = None
+    scrub_radius_m: np.ndarray | None = None
+    trail_m: np.ndarray | None = None
+    roll_centre_height_design_m: float | None = None
 
     def as_json(self) -> dict:
         """The sweep as the ``suspga kinematics --json`` object."""
@@ -65,7 +122,34 @@ class Kinematics:
         }  # fmt: skip
         out["camber_gain_deg_per_m"] = self.camber_gain_deg_per_m
         out["bump_steer_deg_per_m"] = self.bump_steer_deg_per_m
+        if self.tyre_radius_m is not None:
+            out["tyre_radius_m"] = self.tyre_radius_m
+            for k in ("roll_centre_height_m", "scrub_radius_m", "trail_m"):
+                out[k] = getattr(self, k).tolist()
+            out["roll_centre_height_design_m"] = self.roll_centre_height_design_m
         return out
+
+    def with_ground(
+        self, radius_m: float | None, rows: list[tuple[np.ndarray, ...]], design: tuple
+    ) -> Kinematics:
+        """The sweep with its ground quantities, from each pose's (centre, spin, low,
+        high) (:func:`at_ground`) and the two poses around the design; unchanged
+        without a radius."""
+        if radius_m is None:
+            return self
+        side = float(np.sign(rows[0][1][1]))
+        ground = [at_ground(*row, radius_m, side) for row in rows]
+        contacts = np.array([g[0] for g in ground])
+        below, above = (at_ground(*row, radius_m, side)[0] for row in design)
+        heights, at_design = ground_rows(contacts, (below, above))
+        return replace(
+            self,
+            tyre_radius_m=radius_m,
+            roll_centre_height_m=heights,
+            scrub_radius_m=np.array([g[1] for g in ground]),
+            trail_m=np.array([g[2] for g in ground]),
+            roll_centre_height_design_m=at_design,
+        )
 
 
 class Locked(ValueError):
@@ -79,9 +163,12 @@ class Locked(ValueError):
         self.travel_m = travel_m
 
 
-def sweep(h: Hardpoints, low_m: float, high_m: float, steps: int) -> Kinematics:
+def sweep(
+    h: Hardpoints, low_m: float, high_m: float, steps: int, tyre_radius_m: float | None = None
+) -> Kinematics:
     """The corner's kinematics in MuJoCo over travels from ``low_m`` to ``high_m`` (m,
-    ``steps`` points), from the design outward, each pose settled from its neighbour's.
+    ``steps`` points), from the design outward, each pose settled from its neighbour's;
+    the ground quantities with a tyre's loaded radius (m).
 
     Raises:
         Locked: at the first travel whose pose leaves the loops open.
@@ -103,7 +190,7 @@ def sweep(h: Hardpoints, low_m: float, high_m: float, steps: int) -> Kinematics:
     up = mjcf.settle(model, h, travel_m=GRADIENT_STEP_M)
     down = mjcf.settle(model, h, travel_m=-GRADIENT_STEP_M)
     span = 2 * GRADIENT_STEP_M
-    return Kinematics(
+    kinematics = Kinematics(
         travel_m=travel,
         camber_deg=np.array([p.camber_deg for p in rows]),
         toe_deg=np.array([p.toe_deg for p in rows]),
@@ -115,3 +202,4 @@ def sweep(h: Hardpoints, low_m: float, high_m: float, steps: int) -> Kinematics:
         camber_gain_deg_per_m=(up.camber_deg - down.camber_deg) / span,
         bump_steer_deg_per_m=(up.toe_deg - down.toe_deg) / span,
     )
+    return kinematics.with_ground(tyre_radius_m, [p.axes for p in rows], (down.axes, up.axes))

@@ -157,7 +157,8 @@ def double_wishbone(h: Hardpoints) -> mujoco.MjModel:
 class MujocoPose:
     """The settled corner: travel (m, + up), camber, toe, caster and kingpin
     inclination (deg, ``linkage.kinematics.angles_of``), spring length (m), the largest
-    loop-closure gap (m) and the speed left (m/s or rad/s)."""
+    loop-closure gap (m), the speed left (m/s or rad/s), and the wheel centre, outward
+    spin axis and two kingpin-axis points (3,) each (``kinematics.at_ground``)."""
 
     travel_m: float
     camber_deg: float
@@ -167,6 +168,7 @@ class MujocoPose:
     spring_length_m: float
     closure_m: float
     speed: float
+    axes: tuple[np.ndarray, ...] = ()
 
 
 def settle(
@@ -234,4 +236,5 @@ def settle(
         ),
         closure_m=float(max(np.linalg.norm(g) for g in gaps)),
         speed=float(np.max(np.abs(data.qvel))),
+        axes=(centre.copy(), spin, low.copy(), np.array(high, dtype=float)),
     )

@@ -30,7 +30,16 @@ from scipy.spatial.transform import Rotation
 from suspga.linkage.hardpoints import Hardpoints
 from suspga.linkage.kinematics import GRADIENT_STEP_M, Kinematics, Locked, angles_of
 
-__all__ = ["CLOSURE_TOLERANCE_M", "Kinematics", "Locked", "Pose", "angles", "solve", "sweep"]
+__all__ = [
+    "CLOSURE_TOLERANCE_M",
+    "Kinematics",
+    "Locked",
+    "Pose",
+    "angles",
+    "axes",
+    "solve",
+    "sweep",
+]
 CLOSURE_TOLERANCE_M = 1e-12
 LOCKED_M = 1e-9  # a closure error above this: the linkage cannot reach the travel
 
@@ -100,12 +109,19 @@ def solve(
     return pose, fit.x
 
 
-def angles(h: Hardpoints, pose: Pose) -> tuple[float, float, float, float]:
-    """(camber, toe, caster, kingpin inclination) in degrees at a pose."""
+def axes(h: Hardpoints, pose: Pose) -> tuple[np.ndarray, ...]:
+    """The wheel centre, the outward spin axis and two points of the kingpin axis (the
+    lower ball joint, the upper one or the strut's top mount), (3,) each, at a pose."""
     spin = pose.rotation @ np.array([0.0, h.side, 0.0])  # outward
     top = "upper_arm_upright" if h.template == "double_wishbone" else None
     low = _place(h, pose, "lower_arm_upright")
     high = _place(h, pose, top) if top else h.points["strut_chassis"]
+    return _place(h, pose, "wheel_centre"), spin, low, high
+
+
+def angles(h: Hardpoints, pose: Pose) -> tuple[float, float, float, float]:
+    """(camber, toe, caster, kingpin inclination) in degrees at a pose."""
+    _, spin, low, high = axes(h, pose)
     return angles_of(spin, high - low, h.side)
 
 
@@ -128,9 +144,12 @@ def spring_length(h: Hardpoints, pose: Pose) -> float:
     return float(np.linalg.norm(p["spring_chassis"] - arm))
 
 
-def sweep(h: Hardpoints, low_m: float, high_m: float, steps: int) -> Kinematics:
+def sweep(
+    h: Hardpoints, low_m: float, high_m: float, steps: int, tyre_radius_m: float | None = None
+) -> Kinematics:
     """The kinematics over travels from ``low_m`` to ``high_m`` (``steps`` points),
-    each pose solved from its neighbour's, outward from the design position."""
+    each pose solved from its neighbour's, outward from the design position; the ground
+    quantities with a tyre's loaded radius (m)."""
     travel = np.linspace(low_m, high_m, steps)
     order = np.argsort(np.abs(travel))  # from the design outward
     results: dict[int, tuple[Pose, np.ndarray]] = {}
@@ -146,7 +165,7 @@ def sweep(h: Hardpoints, low_m: float, high_m: float, steps: int) -> Kinematics:
     step = GRADIENT_STEP_M
     up, down = solve(h, step, x0)[0], solve(h, -step, x0)[0]
     gain = [(a - b) / (2 * step) for a, b in zip(angles(h, up), angles(h, down), strict=True)]
-    return Kinematics(
+    kinematics = Kinematics(
         travel_m=travel,
         camber_deg=values[:, 0],
         toe_deg=values[:, 1],
@@ -158,3 +177,5 @@ def sweep(h: Hardpoints, low_m: float, high_m: float, steps: int) -> Kinematics:
         camber_gain_deg_per_m=gain[0],
         bump_steer_deg_per_m=gain[1],
     )
+    rows = [axes(h, pose) for pose in poses]
+    return kinematics.with_ground(tyre_radius_m, rows, (axes(h, down), axes(h, up)))

@@ -141,3 +141,81 @@ def test_bad_hardpoint_files_name_the_file_and_key(case, tmp_path):
 def test_a_travel_the_linkage_cannot_reach_is_named():
     with pytest.raises(linkage.Locked, match=r"\+600\.0 mm"):  # the first that locks
         linkage.sweep(parallelogram(), 0.0, 1.2, 3)
+
+
+def converging() -> Hardpoints:
+    """A double wishbone whose arms' pivot axes run along x, so that the upright moves in
+    the front view about the arms' instant centre: the lower arm level, the upper one
+    rising outward, meeting at y = -1.75 m, z = 0 (the tie rod on a line through it:
+    no bump steer); the wheel centre 0.15 m above the lower arm, spin axis +y."""
+    p = {
+        "upper_arm_front": [0.2, 0.35, 0.30], "upper_arm_back": [-0.2, 0.35, 0.30],
+        "upper_arm_upright": [0.0, 0.70, 0.35],
+        "lower_arm_front": [0.2, 0.30, 0.0], "lower_arm_back": [-0.2, 0.30, 0.0],
+        "lower_arm_upright": [0.0, 0.75, 0.0],
+        "tierod_chassis": [-0.15, 0.33, 0.06052 * (0.33 + 1.75)],
+        "tierod_upright": [-0.15, 0.75 - 0.05 * 0.15 / 0.35, 0.15],
+        "spring_chassis": [0.0, 0.45, 0.45], "spring_arm": [0.0, 0.5, 0.0],
+        "wheel_centre": [0.0, 0.85, 0.15],
+    }  # fmt: skip
+    return Hardpoints("double_wishbone", {k: np.array(v) for k, v in p.items()})
+
+
+def front_view_roll_centre(h: Hardpoints, radius_m: float) -> float:
+    """The classical construction at design: the arms' lines in the front view meet at
+    the instant centre; the line from the contact point through it meets the centre
+    plane (y = 0) at the roll centre. Its height above the contact point, m."""
+    p = {k: v[1:] for k, v in h.points.items()}  # (y, z)
+
+    def line(a: str, b: str) -> tuple[np.ndarray, np.ndarray]:
+        return p[a], p[b] - p[a]
+
+    (a, da), (b, db) = line("upper_arm_front", "upper_arm_upright"), line(
+        "lower_arm_front", "lower_arm_upright"
+    )
+    s, _ = np.linalg.solve(np.column_stack([da, -db]), b - a)
+    centre = a + s * da
+    contact = p["wheel_centre"] - np.array([0.0, radius_m])
+    direction = centre - contact
+    return float(contact[1] + (0.0 - contact[0]) / direction[0] * direction[1] - contact[1])
+
+
+def test_the_roll_centre_is_the_front_view_construction():
+    h = converging()
+    k = linkage.sweep(h, -0.02, 0.02, 5, tyre_radius_m=0.4)
+    expected = front_view_roll_centre(h, 0.4)
+    assert expected == pytest.approx(0.0817, abs=1e-4)  # worked by hand: 0.85 * 0.25 / 2.6
+    assert k.roll_centre_height_design_m == pytest.approx(expected, abs=2e-4)
+    assert abs(k.bump_steer_deg_per_m) < 0.5  # the tie rod keeps the toe
+
+
+def test_a_parallelogram_has_its_roll_centre_where_its_arc_says():
+    # the upright translates on the arms' 0.4 m arc: the contact point's path is that arc,
+    # dy/dz = -t / sqrt(0.4^2 - t^2), and the roll centre y dy/dz above the ground
+    h = parallelogram()
+    k = linkage.sweep(h, -0.06, 0.06, 121, tyre_radius_m=0.3)
+    t = k.travel_m
+    y = 0.9 + 0.4 * (np.sqrt(1 - (t / 0.4) ** 2) - 1)
+    exact = y * -t / np.sqrt(0.16 - t**2)
+    np.testing.assert_allclose(k.roll_centre_height_m[1:-1], exact[1:-1], atol=2e-4)
+    assert k.roll_centre_height_design_m == pytest.approx(0.0, abs=1e-9)
+    # the kingpin axis through both ball joints is vertical at y = 0.7, the wheel at 0.9
+    np.testing.assert_allclose(k.scrub_radius_m, 0.2, atol=1e-9)
+    np.testing.assert_allclose(k.trail_m, 0.0, atol=1e-9)
+
+
+def test_a_tyre_radius_is_read_from_yaml_and_checked(tmp_path):
+    points = {k: v.tolist() for k, v in parallelogram().points.items()}
+    path = tmp_path / "c.yaml"
+    path.write_text(yaml.safe_dump({"template": "double_wishbone", "points": points,
+                                    "tyre_radius": 0.31}))  # fmt: skip
+    assert load(path).tyre_radius_m == 0.31
+    for bad, key in ((-0.3, "tyre_radius"), ("big", "tyre_radius")):
+        path.write_text(yaml.safe_dump({"template": "double_wishbone", "points": points,
+                                        "tyre_radius": bad}))  # fmt: skip
+        with pytest.raises(InputError, match=key):
+            load(path)
+    path.write_text(yaml.safe_dump({"template": "double_wishbone", "points": points,
+                                    "tyre": 0.3}))  # fmt: skip
+    with pytest.raises(InputError, match="tyre"):
+        load(path)

@@ -42,6 +42,39 @@ def test_the_sweep_matches_the_geometric_reference(template, tmp_path):
     assert_png(plot)
 
 
+GROUND = ("roll_centre_height_m", "scrub_radius_m", "trail_m")
+
+
+@pytest.mark.parametrize("template", sorted(FILES))
+def test_the_ground_quantities_match_the_geometric_reference(template):
+    status, out, err = run_cli(
+        ["kinematics", str(FILES[template]), "--travel", "-0.08", "0.08", "--steps", "9",
+         "--tyre-radius", "0.45", "--json"]
+    )  # fmt: skip
+    assert status == 0, err
+    got = json.loads(out)
+    assert set(GROUND) | {"tyre_radius_m", "roll_centre_height_design_m"} <= set(got)
+    reference = linkage.sweep(load(FILES[template]), -0.08, 0.08, 9, tyre_radius_m=0.45)
+    np.testing.assert_allclose(got["scrub_radius_m"], reference.scrub_radius_m, atol=5e-5)
+    np.testing.assert_allclose(got["trail_m"], reference.trail_m, atol=5e-5)
+    np.testing.assert_allclose(
+        got["roll_centre_height_m"], reference.roll_centre_height_m, atol=5e-4
+    )
+    assert got["roll_centre_height_design_m"] == pytest.approx(
+        reference.roll_centre_height_design_m, abs=5e-4
+    )
+
+
+def test_without_a_tyre_radius_the_ground_quantities_are_left_out():
+    status, out, err = run_cli(
+        ["kinematics", str(FILES["macpherson"]), "--steps", "3", "--json"]
+    )  # fmt: skip
+    assert status == 0, err
+    assert not set(GROUND) & set(json.loads(out))
+    status, out, _ = run_cli(["kinematics", str(FILES["macpherson"]), "--steps", "3"])
+    assert status == 0 and "--tyre-radius" in out
+
+
 def write(tmp_path, points: dict, name: str = "corner.yaml") -> str:
     path = tmp_path / name
     data = {
@@ -63,6 +96,8 @@ def test_bad_input_is_one_line_and_exit_2(tmp_path):
         (["kinematics", write(tmp_path, missing, "missing.yaml")], "points.tierod_upright"),
         (["kinematics", write(tmp_path, good), "--travel", "0.05", "-0.05"], "--travel"),
         (["kinematics", write(tmp_path, good), "--steps", "1"], "--steps"),
+        (["kinematics", write(tmp_path, good), "--tyre-radius", "-0.3"], "--tyre-radius"),
+        (["kinematics", write(tmp_path, good), "--tyre-radius", "nan"], "--tyre-radius"),
         (["kinematics", write(tmp_path, short, "short.yaml"), "--travel", "0", "0.25",
           "--steps", "2", "--plot", str(tmp_path / "p.png")], "+250.0 mm"),
     ]  # fmt: skip
