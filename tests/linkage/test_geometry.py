@@ -170,8 +170,9 @@ def front_view_roll_centre(h: Hardpoints, radius_m: float) -> float:
     def line(a: str, b: str) -> tuple[np.ndarray, np.ndarray]:
         return p[a], p[b] - p[a]
 
-    (a, da), (b, db) = line("upper_arm_front", "upper_arm_upright"), line(
-        "lower_arm_front", "lower_arm_upright"
+    (a, da), (b, db) = (
+        line("upper_arm_front", "upper_arm_upright"),
+        line("lower_arm_front", "lower_arm_upright"),
     )
     s, _ = np.linalg.solve(np.column_stack([da, -db]), b - a)
     centre = a + s * da
