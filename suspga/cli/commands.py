@@ -640,6 +640,11 @@ def cmd_kinematics(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
             )
         else:
             out.write("roll centre, scrub radius, trail: give --tyre-radius (m)\n")
+        if k.wheel_rate_design_n_per_m is not None:
+            out.write(
+                f"wheel rate {k.wheel_rate_design_n_per_m / 1e3:.1f} N/mm at design (the "
+                "file's spring through the motion ratio, k MR^2)\n"
+            )
 
     emit(out, payload, as_json=args.json, table=table)
     return 0

@@ -88,6 +88,9 @@ class Hardpoints:
             ground quantities of a sweep (roll centre, scrub radius, trail); None if
             the file gives none (Chrono's suspension JSON does not: its tyre is a file
             of its own).
+        spring: (free length m, compressions m, forces N) of the spring's force curve
+            (a linear spring: compressions (1.0,), forces (k,)), for the wheel rate;
+            None if the file gives none.
     """
 
     template: str
@@ -95,6 +98,20 @@ class Hardpoints:
     source: str = "<memory>"
     side: float = 1.0
     tyre_radius_m: float | None = None
+    spring: tuple[float, tuple[float, ...], tuple[float, ...]] | None = None
+
+    def spring_rate(self, length_m: np.ndarray) -> np.ndarray | None:
+        """The spring's rate (N/m) at its lengths (m), (n,): its coefficient, or the
+        slope of its force curve at the compression free length - length; None without
+        a spring."""
+        if self.spring is None:
+            return None
+        free, compression, force = self.spring
+        length = np.asarray(length_m, dtype=float)
+        if len(compression) == 1:  # a linear spring: (k,) as its force at 1 m
+            return np.full(length.shape, force[0])
+        slope = np.gradient(np.array(force), np.array(compression))
+        return np.interp(free - length, compression, slope)
 
     def mirrored(self) -> Hardpoints:
         """The right corner: every point mirrored in y."""
@@ -131,7 +148,13 @@ def load(path: str | Path) -> Hardpoints:
             raise InputError(f"not JSON ({exc})", file=source) from None
         template, raw = _from_chrono(data, source)
         keys = {name: ".".join(k) for name, k in _CHRONO[data["Template"]][1].items()}
-        return _checked(template, raw, source, keys)
+        section = data.get("Spring") if isinstance(data.get("Spring"), dict) else {}
+        spring = _spring(
+            section.get("Spring Coefficient"), section.get("Spring Curve Data"),
+            section.get("Free Length"), source,
+            ("Spring.Spring Coefficient", "Spring.Spring Curve Data", "Spring.Free Length"),
+        )  # fmt: skip
+        return replace(_checked(template, raw, source, keys), spring=spring)
     data = safe_load(text)
     if not isinstance(data, dict):
         raise InputError("must be a mapping with template and points", file=source)
@@ -141,14 +164,59 @@ def load(path: str | Path) -> Hardpoints:
     raw = data.get("points")
     if not isinstance(raw, dict):
         raise InputError("must be a mapping of point -> [x, y, z]", file=source, key="points")
-    unknown = sorted(set(data) - {"template", "points", "tyre_radius"})
+    unknown = sorted(set(data) - {"template", "points", "tyre_radius", "spring"})
     if unknown:
-        raise InputError("unknown key (template, points, tyre_radius)", file=source,
+        raise InputError("unknown key (template, points, tyre_radius, spring)", file=source,
                          key=str(unknown[0]))  # fmt: skip
     radius = data.get("tyre_radius")
     if radius is not None:
         radius = check_tyre_radius(radius, source, "tyre_radius")
-    return replace(_checked(template, raw, source), tyre_radius_m=radius)
+    spring = None
+    if "spring" in data:
+        section = data["spring"]
+        if not isinstance(section, dict) or set(section) - {"rate", "curve", "free_length"}:
+            raise InputError("must be {rate: N/m} or {free_length: m, curve: [[m, N], ...]}",
+                             file=source, key="spring")  # fmt: skip
+        spring = _spring(
+            section.get("rate"), section.get("curve"), section.get("free_length"), source,
+            ("spring.rate", "spring.curve", "spring.free_length"),
+        )  # fmt: skip
+    return replace(_checked(template, raw, source), tyre_radius_m=radius, spring=spring)
+
+
+def _spring(
+    rate: Any, curve: Any, free: Any, source: str, keys: tuple[str, str, str]
+) -> tuple[float, tuple[float, ...], tuple[float, ...]] | None:
+    """A spring's (free length, compressions, forces) from a rate (N/m) or a curve of
+    [compression m, force N] rows with a free length (m); None if neither is given."""
+
+    def number(value: Any, key: str) -> float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise InputError("must be a number", file=source, key=key)
+        if not (np.isfinite(value) and value > 0):
+            raise InputError("must be positive", file=source, key=key)
+        return float(value)
+
+    if rate is not None and curve is not None:
+        raise InputError("a rate or a curve, not both", file=source, key=keys[0])
+    if rate is not None:
+        return (number(free, keys[2]) if free is not None else 0.0, (1.0,),
+                (number(rate, keys[0]),))  # fmt: skip
+    if curve is None:
+        return None
+    try:
+        table = np.array(curve, dtype=float)
+    except (TypeError, ValueError):
+        table = np.zeros((0, 0))
+    if table.ndim != 2 or table.shape[1] != 2 or len(table) < 2 or not np.all(np.isfinite(table)):
+        raise InputError("must be [compression m, force N] rows, two or more", file=source,
+                         key=keys[1])  # fmt: skip
+    if np.any(np.diff(table[:, 0]) <= 0):
+        raise InputError("compressions must increase", file=source, key=keys[1])
+    if free is None:
+        raise InputError("missing (a curve needs the spring's free length)", file=source,
+                         key=keys[2])  # fmt: skip
+    return number(free, keys[2]), tuple(table[:, 0].tolist()), tuple(table[:, 1].tolist())
 
 
 MAX_TYRE_RADIUS_M = 2.0

@@ -95,6 +95,9 @@ class Kinematics:
         roll_centre_height_m, scrub_radius_m, trail_m: per travel (:func:`at_ground`,
             :func:`roll_centre_height`), m.
         roll_centre_height_design_m: the roll centre's height at the design position.
+        wheel_rate_n_per_m: per travel, the spring's rate through the motion ratio,
+            k MR^2 (N/m of wheel travel), when the file gives the spring (None else).
+        wheel_rate_design_n_per_m: the same at the design position.
     """
 
     travel_m: np.ndarray
@@ -112,6 +115,8 @@ class Kinematics:
     scrub_radius_m: np.ndarray | None = None
     trail_m: np.ndarray | None = None
     roll_centre_height_design_m: float | None = None
+    wheel_rate_n_per_m: np.ndarray | None = None
+    wheel_rate_design_n_per_m: float | None = None
 
     def as_json(self) -> dict:
         """The sweep as the ``suspga kinematics --json`` object."""
@@ -127,7 +132,26 @@ class Kinematics:
             for k in ("roll_centre_height_m", "scrub_radius_m", "trail_m"):
                 out[k] = getattr(self, k).tolist()
             out["roll_centre_height_design_m"] = self.roll_centre_height_design_m
+        if self.wheel_rate_n_per_m is not None:
+            out["wheel_rate_n_per_m"] = self.wheel_rate_n_per_m.tolist()
+            out["wheel_rate_design_n_per_m"] = self.wheel_rate_design_n_per_m
         return out
+
+    def with_spring(self, h: Hardpoints, design_lengths_m: tuple[float, float]) -> Kinematics:
+        """The sweep with its wheel rate, k MR^2 (``Hardpoints.spring_rate``), and at the
+        design from the spring's lengths a step below and above it; unchanged without
+        a spring."""
+        rate = h.spring_rate(self.spring_length_m)
+        if rate is None:
+            return self
+        below, above = design_lengths_m
+        ratio = (below - above) / (2 * GRADIENT_STEP_M)
+        at_design = h.spring_rate(np.array([(below + above) / 2]))[0] * ratio**2
+        return replace(
+            self,
+            wheel_rate_n_per_m=rate * self.motion_ratio**2,
+            wheel_rate_design_n_per_m=float(at_design),
+        )
 
     def with_ground(
         self, radius_m: float | None, rows: list[tuple[np.ndarray, ...]], design: tuple
@@ -202,4 +226,5 @@ def sweep(
         camber_gain_deg_per_m=(up.camber_deg - down.camber_deg) / span,
         bump_steer_deg_per_m=(up.toe_deg - down.toe_deg) / span,
     )
-    return kinematics.with_ground(tyre_radius_m, [p.axes for p in rows], (down.axes, up.axes))
+    grounded = kinematics.with_ground(tyre_radius_m, [p.axes for p in rows], (down.axes, up.axes))
+    return grounded.with_spring(h, (down.spring_length_m, up.spring_length_m))

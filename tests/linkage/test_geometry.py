@@ -6,6 +6,7 @@ on), the mirror corner, and bad input."""
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -219,4 +220,61 @@ def test_a_tyre_radius_is_read_from_yaml_and_checked(tmp_path):
     path.write_text(yaml.safe_dump({"template": "double_wishbone", "points": points,
                                     "tyre": 0.3}))  # fmt: skip
     with pytest.raises(InputError, match="tyre"):
+        load(path)
+
+
+def parallelogram_motion_ratio(travel_m: np.ndarray) -> np.ndarray:
+    """The parallelogram's spring motion ratio in closed form: its lower end 0.2 m from
+    the lower arm's pivot axis (x through y 0.3, z -0.1), the arm 0.4 m to the upright, so
+    travel z = 0.4 sin(angle) and MR = -dL/dz = -(dL/d angle) / (0.4 cos(angle))."""
+    angle = np.arcsin(travel_m / 0.4)
+    end = np.stack([np.zeros_like(angle), 0.3 + 0.2 * np.cos(angle), -0.1 + 0.2 * np.sin(angle)])
+    moving = np.stack([np.zeros_like(angle), -0.2 * np.sin(angle), 0.2 * np.cos(angle)])
+    top = np.array([0.0, 0.45, 0.45])[:, None]
+    length = np.linalg.norm(end - top, axis=0)
+    return -((end - top) * moving).sum(axis=0) / length / (0.4 * np.cos(angle))
+
+
+def test_the_wheel_rate_is_the_spring_rate_through_the_motion_ratio_squared():
+    h = replace(parallelogram(), spring=(0.6, (1.0,), (50_000.0,)))  # 50 kN/m, linear
+    k = linkage.sweep(h, -0.06, 0.06, 121)
+    exact = 50_000.0 * parallelogram_motion_ratio(k.travel_m) ** 2
+    np.testing.assert_allclose(k.wheel_rate_n_per_m[1:-1], exact[1:-1], rtol=1e-4)
+    design = 50_000.0 * parallelogram_motion_ratio(np.zeros(1))[0] ** 2
+    assert k.wheel_rate_design_n_per_m == pytest.approx(design, rel=1e-4)
+
+
+def test_a_spring_curve_gives_its_slope_at_the_compression(tmp_path):
+    # force 40 kN/m d + 200 kN/m^2 d^2: the slope 40,000 + 400,000 d, d = free - length
+    d = np.linspace(0.0, 0.2, 21)
+    points = {k: v.tolist() for k, v in parallelogram().points.items()}
+    path = tmp_path / "c.yaml"
+    curve = np.column_stack([d, 4e4 * d + 2e5 * d**2]).tolist()
+    path.write_text(yaml.safe_dump({
+        "template": "double_wishbone", "points": points,
+        "spring": {"free_length": 0.7, "curve": curve},
+    }))  # fmt: skip
+    h = load(path)
+    k = linkage.sweep(h, -0.04, 0.04, 9)
+    slope = 4e4 + 4e5 * (0.7 - k.spring_length_m)
+    np.testing.assert_allclose(k.wheel_rate_n_per_m, slope * k.motion_ratio**2, rtol=1e-9)
+
+
+@pytest.mark.parametrize(
+    ("spring", "key"),
+    [
+        ({"rate": -5.0}, "spring.rate"),
+        ({"rate": 5.0, "curve": [[0, 0], [1, 1]]}, "spring.rate"),
+        ({"curve": [[0.0, 0.0], [0.1, 10.0]]}, "spring.free_length"),
+        ({"free_length": 0.3, "curve": [[0.1, 0.0], [0.0, 10.0]]}, "spring.curve"),
+        ({"free_length": 0.3, "curve": [[0.1, 0.0]]}, "spring.curve"),
+        ({"stiffness": 5.0}, "spring"),
+    ],
+)
+def test_a_bad_spring_names_its_key(spring, key, tmp_path):
+    points = {k: v.tolist() for k, v in parallelogram().points.items()}
+    path = tmp_path / "c.yaml"
+    path.write_text(yaml.safe_dump({"template": "double_wishbone", "points": points,
+                                    "spring": spring}))  # fmt: skip
+    with pytest.raises(InputError, match=key.replace(".", r"\.")):
         load(path)

@@ -63,6 +63,11 @@ def test_the_ground_quantities_match_the_geometric_reference(template):
     assert got["roll_centre_height_design_m"] == pytest.approx(
         reference.roll_centre_height_design_m, abs=5e-4
     )
+    # the file's spring (HMMWV: its curve; the strut: its coefficient) through the ratio
+    np.testing.assert_allclose(got["wheel_rate_n_per_m"], reference.wheel_rate_n_per_m, rtol=1e-3)
+    assert got["wheel_rate_design_n_per_m"] == pytest.approx(
+        reference.wheel_rate_design_n_per_m, rel=1e-3
+    )
 
 
 def test_without_a_tyre_radius_the_ground_quantities_are_left_out():
