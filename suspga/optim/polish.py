@@ -177,20 +177,27 @@ def edge_search(
     class Spent(Exception):
         """The search's simulations are used up."""
 
-    def design(u: np.ndarray) -> np.ndarray:
+    asked: dict[bytes, tuple[float, np.ndarray]] = {}
+
+    def parts_at(u: np.ndarray) -> tuple[float, np.ndarray]:
+        """A point's parts, the design asked of the problem once (COBYLA calls the
+        objective and the constraints at each point)."""
         x = space.denormalise(np.clip(u, 0.0, 1.0))
-        if problem.lookup(x) is None and problem.simulations - first >= max_simulations:
-            raise Spent
-        f = float(problem(x[None])[0])
-        if f < best[1]:
-            best[:] = [x, f]
-        return x
+        key = x.tobytes()
+        if key not in asked:
+            if problem.lookup(x) is None and problem.simulations - first >= max_simulations:
+                raise Spent
+            f = float(problem(x[None])[0])
+            if f < best[1]:
+                best[:] = [x, f]
+            asked[key] = problem.split(x)
+        return asked[key]
 
     def value(u: np.ndarray) -> float:
-        return problem.split(design(u))[0]
+        return parts_at(u)[0]
 
     def slack(u: np.ndarray) -> np.ndarray:
-        return -problem.split(design(u))[1]
+        return -parts_at(u)[1]
 
     try:
         while True:  # COBYLA again from its end while that gains (a curved valley)

@@ -161,8 +161,10 @@ class CachedObjective:
 
     def split(self, x: np.ndarray) -> tuple[float, np.ndarray]:
         """One design (d,)'s objective before its penalty and its constraints' relative
-        violations (m,) (:attr:`parts`), evaluated through the cache like any call."""
-        self(np.asarray(x, dtype=float)[None])
+        violations (m,) (:attr:`parts`), from the cache (evaluated first if it is not
+        there)."""
+        if self.lookup(x) is None:
+            self(np.asarray(x, dtype=float)[None])
         _, metrics, _ = self.lookup(x)
         return self.parts(metrics)
 
