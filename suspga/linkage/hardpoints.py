@@ -89,7 +89,7 @@ class Hardpoints:
             the file gives none (Chrono's suspension JSON does not: its tyre is a file
             of its own).
         spring: (free length m, compressions m, forces N) of the spring's force curve
-            (a linear spring: compressions (1.0,), forces (k,)), for the wheel rate;
+            (a linear spring: compressions (0, 1), forces (0, k)), for the wheel rate;
             None if the file gives none.
     """
 
@@ -107,11 +107,8 @@ class Hardpoints:
         if self.spring is None:
             return None
         free, compression, force = self.spring
-        length = np.asarray(length_m, dtype=float)
-        if len(compression) == 1:  # a linear spring: (k,) as its force at 1 m
-            return np.full(length.shape, force[0])
         slope = np.gradient(np.array(force), np.array(compression))
-        return np.interp(free - length, compression, slope)
+        return np.interp(free - np.asarray(length_m, dtype=float), compression, slope)
 
     def mirrored(self) -> Hardpoints:
         """The right corner: every point mirrored in y."""
@@ -200,8 +197,8 @@ def _spring(
     if rate is not None and curve is not None:
         raise InputError("a rate or a curve, not both", file=source, key=keys[0])
     if rate is not None:
-        return (number(free, keys[2]) if free is not None else 0.0, (1.0,),
-                (number(rate, keys[0]),))  # fmt: skip
+        return (number(free, keys[2]) if free is not None else 0.0, (0.0, 1.0),
+                (0.0, number(rate, keys[0])))  # fmt: skip
     if curve is None:
         return None
     try:

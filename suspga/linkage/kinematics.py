@@ -154,14 +154,17 @@ class Kinematics:
         )
 
     def with_ground(
-        self, radius_m: float | None, rows: list[tuple[np.ndarray, ...]], design: tuple
+        self,
+        radius_m: float | None,
+        side: float,
+        rows: list[tuple[np.ndarray, ...]],
+        design: tuple,
     ) -> Kinematics:
         """The sweep with its ground quantities, from each pose's (centre, spin, low,
-        high) (:func:`at_ground`) and the two poses around the design; unchanged
-        without a radius."""
+        high) (:func:`at_ground`) and the two poses around the design, for a corner on
+        ``side`` (+1 left, -1 right); unchanged without a radius."""
         if radius_m is None:
             return self
-        side = float(np.sign(rows[0][1][1]))
         ground = [at_ground(*row, radius_m, side) for row in rows]
         contacts = np.array([g[0] for g in ground])
         below, above = (at_ground(*row, radius_m, side)[0] for row in design)
@@ -226,5 +229,7 @@ def sweep(
         camber_gain_deg_per_m=(up.camber_deg - down.camber_deg) / span,
         bump_steer_deg_per_m=(up.toe_deg - down.toe_deg) / span,
     )
-    grounded = kinematics.with_ground(tyre_radius_m, [p.axes for p in rows], (down.axes, up.axes))
+    grounded = kinematics.with_ground(
+        tyre_radius_m, h.side, [p.axes for p in rows], (down.axes, up.axes)
+    )
     return grounded.with_spring(h, (down.spring_length_m, up.spring_length_m))

@@ -178,5 +178,5 @@ def sweep(
         bump_steer_deg_per_m=gain[1],
     )
     rows = [axes(h, pose) for pose in poses]
-    grounded = kinematics.with_ground(tyre_radius_m, rows, (axes(h, down), axes(h, up)))
+    grounded = kinematics.with_ground(tyre_radius_m, h.side, rows, (axes(h, down), axes(h, up)))
     return grounded.with_spring(h, (spring_length(h, down), spring_length(h, up)))

@@ -201,6 +201,10 @@ def write(tmp_path: Path, data: dict) -> Path:
 
 
 LQR_WEIGHTS = LAWS["lqr"][0]["weights"]
+BILINEAR_DAMPER = {
+    "kind": "bilinear", "bump_low": 1000.0, "bump_high": 500.0, "rebound_low": 2000.0,
+    "rebound_high": 900.0, "knee": 0.1,
+}  # fmt: skip
 
 
 def other_law(data: dict, law: str, **change) -> None:
@@ -234,16 +238,7 @@ BAD = {
     ),
     "a controller beside a cs gene": (lambda d: d["design"].update(cs=[500, 900]), "design.cs"),
     "a nonlinear damper on the same corner": (
-        lambda d: d["vehicle"].update(
-            damper={
-                "kind": "bilinear",
-                "bump_low": 1000.0,
-                "bump_high": 500.0,
-                "rebound_low": 2000.0,
-                "rebound_high": 900.0,
-                "knee": 0.1,
-            }
-        ),
+        lambda d: d["vehicle"].update(damper=dict(BILINEAR_DAMPER)),
         "vehicle.damper",
     ),
     "a number the law does not use": (

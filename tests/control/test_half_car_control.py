@@ -16,6 +16,7 @@ import pytest
 
 import suspga
 from tests.conftest import ROOT, half_mapping, run_cli, worst_against_controlled, write_scenario
+from tests.control.test_control import BILINEAR_DAMPER
 
 TOL = 0.005
 NUMBERS = {
@@ -77,16 +78,7 @@ BAD = {
         "front_control.law",
     ),
     "a nonlinear damper on a controlled axle": (
-        lambda d: d["vehicle"].update(
-            front_damper={
-                "kind": "bilinear",
-                "bump_low": 1000.0,
-                "bump_high": 500.0,
-                "rebound_low": 2000.0,
-                "rebound_high": 900.0,
-                "knee": 0.1,
-            }
-        ),
+        lambda d: d["vehicle"].update(front_damper=dict(BILINEAR_DAMPER)),
         "vehicle.front_damper",
     ),
     "a cs gene beside an axle controller": (

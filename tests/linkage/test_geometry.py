@@ -81,9 +81,13 @@ def test_a_parallelogram_translates_on_its_arc():
 @pytest.mark.parametrize("template", sorted(FILES))
 def test_the_right_corner_mirrors_the_left(template):
     left = load(FILES[template])
-    a, b = linkage.sweep(left, -0.05, 0.05, 5), linkage.sweep(left.mirrored(), -0.05, 0.05, 5)
+    a = linkage.sweep(left, -0.05, 0.05, 5, tyre_radius_m=0.4)
+    b = linkage.sweep(left.mirrored(), -0.05, 0.05, 5, tyre_radius_m=0.4)
     for name in ("camber_deg", "toe_deg", "caster_deg", "kingpin_deg", "spring_length_m"):
         np.testing.assert_allclose(getattr(a, name), getattr(b, name), atol=1e-10)
+    for name in ("roll_centre_height_m", "scrub_radius_m", "trail_m"):
+        np.testing.assert_allclose(getattr(a, name), getattr(b, name), atol=1e-10, err_msg=name)
+    np.testing.assert_allclose(a.wheel_rate_n_per_m, b.wheel_rate_n_per_m, rtol=1e-10)
 
 
 def test_the_same_points_in_yaml_give_the_same_sweep(tmp_path):
@@ -236,7 +240,7 @@ def parallelogram_motion_ratio(travel_m: np.ndarray) -> np.ndarray:
 
 
 def test_the_wheel_rate_is_the_spring_rate_through_the_motion_ratio_squared():
-    h = replace(parallelogram(), spring=(0.6, (1.0,), (50_000.0,)))  # 50 kN/m, linear
+    h = replace(parallelogram(), spring=(0.6, (0.0, 1.0), (0.0, 50_000.0)))  # 50 kN/m
     k = linkage.sweep(h, -0.06, 0.06, 121)
     exact = 50_000.0 * parallelogram_motion_ratio(k.travel_m) ** 2
     np.testing.assert_allclose(k.wheel_rate_n_per_m[1:-1], exact[1:-1], rtol=1e-4)
