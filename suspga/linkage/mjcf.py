@@ -41,25 +41,45 @@ def _unit(v: np.ndarray) -> np.ndarray:
 
 
 def build(h: Hardpoints) -> mujoco.MjModel:
-    """The corner's model, for either template."""
+    """The corner's model on the kinematic rig, for either template."""
     return double_wishbone(h) if h.template == "double_wishbone" else macpherson(h)
 
 
+def add_corner(
+    spec: mujoco.MjSpec, h: Hardpoints, chassis, *, rig: bool, damping: float, mass_kg: float
+) -> None:
+    """Adds the corner's bodies, joints and loop closures under ``chassis`` (the world
+    on the rig, a body for a car; its frame the hardpoints' at design), every link
+    ``mass_kg`` and each joint ``damping``. The rig (``rig``) adds the jack and the held
+    arm angle and travel; the spring's two ends are sites ``spring_top`` (on the
+    chassis) and ``spring_bottom`` (on the lower arm, or the strut's tube)."""
+    if h.template == "double_wishbone":
+        _double_wishbone(spec, h, chassis, rig, damping, mass_kg)
+    else:
+        _macpherson(spec, h, chassis, rig, damping, mass_kg)
+
+
 def _spec() -> mujoco.MjSpec:
+    return corner_spec(TIMESTEP_S)
+
+
+def corner_spec(timestep_s: float) -> mujoco.MjSpec:
+    """An empty model with the solver settings that close a corner's loops (the
+    module's docstring), no gravity, at ``timestep_s``."""
     spec = mujoco.MjSpec()
     spec.option.gravity = [0.0, 0.0, 0.0]
-    spec.option.timestep = TIMESTEP_S
+    spec.option.timestep = timestep_s
     spec.option.tolerance = 1e-14
     spec.option.iterations = 200
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     return spec
 
 
-def _link(parent, name, origin, tip, joint, axis=None, mass=1.0):
+def _link(parent, name, origin, tip, joint, axis=None, mass=1.0, damping=DAMPING):
     """A body at ``origin`` on its joint, a capsule to ``tip`` (its frame = the world's)."""
     body = parent.add_body(name=name, pos=origin)
     kw = {"axis": axis} if axis is not None else {}
-    body.add_joint(name=name + "_joint", type=joint, damping=DAMPING, **kw)
+    body.add_joint(name=name + "_joint", type=joint, damping=damping, **kw)
     body.add_geom(
         type=mujoco.mjtGeom.mjGEOM_CAPSULE, fromto=np.r_[np.zeros(3), tip], size=[0.01, 0, 0],
         mass=mass,
@@ -67,22 +87,27 @@ def _link(parent, name, origin, tip, joint, axis=None, mass=1.0):
     return body
 
 
-def _lower_arm_and_upright(spec: mujoco.MjSpec, h: Hardpoints, tip: np.ndarray):
+def _lower_arm_and_upright(
+    spec: mujoco.MjSpec, h: Hardpoints, tip: np.ndarray, chassis, rig: bool, damping: float,
+    mass: float,
+):  # fmt: skip
     """The lower arm on its hinge, the upright on a ball joint at its ball joint (a
-    capsule to ``tip``), the tie rod, the held arm angle and the sites read."""
+    capsule to ``tip``), the tie rod, and on the rig the jack and the held arm angle."""
     p = h.points
     world = spec.worldbody
     front, back = p["lower_arm_front"], p["lower_arm_back"]
     hinge, ball = mujoco.mjtJoint.mjJNT_HINGE, mujoco.mjtJoint.mjJNT_BALL
-    lower = _link(world, "lower_arm", front, p["lower_arm_upright"] - front, hinge,
-                  _unit(back - front))  # fmt: skip
+    lower = _link(chassis, "lower_arm", front, p["lower_arm_upright"] - front, hinge,
+                  _unit(back - front), mass, damping)  # fmt: skip
     origin = p["lower_arm_upright"]
-    upright = _link(lower, "upright", origin - front, tip - origin, ball)
+    upright = _link(lower, "upright", origin - front, tip - origin, ball, None, mass, damping)
     upright.add_site(name="wheel_centre", pos=p["wheel_centre"] - origin)
     upright.add_site(name="spin", pos=p["wheel_centre"] - origin + np.array([0.0, h.side, 0.0]))
-    _link(world, "tierod", p["tierod_chassis"], p["tierod_upright"] - p["tierod_chassis"], ball,
-          mass=0.5)  # fmt: skip
+    _link(chassis, "tierod", p["tierod_chassis"], p["tierod_upright"] - p["tierod_chassis"], ball,
+          None, mass / 2, damping)  # fmt: skip
     _close(spec, "tierod", p["tierod_upright"] - origin)
+    if not rig:
+        return lower, upright
     # the jack: a point free in x and y, its height held, joined to the wheel centre
     jack = world.add_body(name="jack", pos=p["wheel_centre"])
     for name, axis in (("x", [1, 0, 0]), ("y", [0, 1, 0]), ("z", [0, 0, 1])):
@@ -111,21 +136,29 @@ def _close(spec: mujoco.MjSpec, other: str, anchor: np.ndarray) -> None:
 
 
 def macpherson(h: Hardpoints) -> mujoco.MjModel:
-    """A MacPherson strut: the lower arm and upright as the double wishbone's, the strut's
-    rod on a ball joint at the top mount sliding along the strut's line into its tube,
-    which a ``weld`` fixes to the upright."""
+    """A MacPherson strut on the rig: the lower arm and upright as the double
+    wishbone's, the strut's rod on a ball joint at the top mount sliding along the
+    strut's line into its tube, which a ``weld`` fixes to the upright."""
     if h.template != "macpherson":
         raise ValueError(f"a MacPherson strut's hardpoints, not a {h.template}'s")
-    p = h.points
     spec = _spec()
-    _lower_arm_and_upright(spec, h, p["strut_upright"])
+    _macpherson(spec, h, spec.worldbody, True, DAMPING, 1.0)
+    return spec.compile()
+
+
+def _macpherson(spec: mujoco.MjSpec, h: Hardpoints, chassis, rig: bool, damping: float,
+                mass: float) -> None:  # fmt: skip
+    p = h.points
+    _lower_arm_and_upright(spec, h, p["strut_upright"], chassis, rig, damping, mass)
     top, low = p["strut_chassis"], p["strut_upright"]
     axis = _unit(low - top)
-    rod = _link(spec.worldbody, "strut_rod", top, low - top, mujoco.mjtJoint.mjJNT_BALL, mass=0.5)
+    rod = _link(chassis, "strut_rod", top, low - top, mujoco.mjtJoint.mjJNT_BALL, None,
+                mass / 2, damping)  # fmt: skip
     tube = _link(rod, "strut_tube", low - top, 0.1 * axis, mujoco.mjtJoint.mjJNT_SLIDE, axis,
-                 mass=0.5)  # fmt: skip
+                 mass / 2, damping)  # fmt: skip
     tube.add_site(name="strut_upright")
-    spec.worldbody.add_site(name="strut_chassis", pos=top)
+    tube.add_site(name="spring_bottom")
+    chassis.add_site(name="spring_top", pos=top)
     weld = spec.add_equality(
         type=mujoco.mjtEq.mjEQ_WELD, name1="upright", name2="strut_tube",
         objtype=mujoco.mjtObj.mjOBJ_BODY,
@@ -133,24 +166,29 @@ def macpherson(h: Hardpoints) -> mujoco.MjModel:
     weld.data[:3] = 0.0  # at the tube's origin, the strut's lower point
     weld.data[10] = WELD_TORQUESCALE
     weld.solref, weld.solimp = SOLREF, SOLIMP
-    return spec.compile()
 
 
 def double_wishbone(h: Hardpoints) -> mujoco.MjModel:
-    """A double wishbone: the lower arm and upright, the upper arm on its hinge and a
-    ``connect`` closing it at the upper ball joint."""
+    """A double wishbone on the rig: the lower arm and upright, the upper arm on its
+    hinge and a ``connect`` closing it at the upper ball joint."""
     if h.template != "double_wishbone":
         raise ValueError(f"a double wishbone's hardpoints, not a {h.template}'s")
-    p = h.points
     spec = _spec()
-    lower, _ = _lower_arm_and_upright(spec, h, p["upper_arm_upright"])
-    front, back = p["upper_arm_front"], p["upper_arm_back"]
-    _link(spec.worldbody, "upper_arm", front, p["upper_arm_upright"] - front,
-          mujoco.mjtJoint.mjJNT_HINGE, _unit(back - front))  # fmt: skip
-    _close(spec, "upper_arm", p["upper_arm_upright"] - p["lower_arm_upright"])
-    lower.add_site(name="spring_arm", pos=p["spring_arm"] - p["lower_arm_front"])
-    spec.worldbody.add_site(name="spring_chassis", pos=p["spring_chassis"])
+    _double_wishbone(spec, h, spec.worldbody, True, DAMPING, 1.0)
     return spec.compile()
+
+
+def _double_wishbone(spec: mujoco.MjSpec, h: Hardpoints, chassis, rig: bool, damping: float,
+                     mass: float) -> None:  # fmt: skip
+    p = h.points
+    lower, _ = _lower_arm_and_upright(spec, h, p["upper_arm_upright"], chassis, rig, damping,
+                                      mass)  # fmt: skip
+    front, back = p["upper_arm_front"], p["upper_arm_back"]
+    _link(chassis, "upper_arm", front, p["upper_arm_upright"] - front,
+          mujoco.mjtJoint.mjJNT_HINGE, _unit(back - front), mass, damping)  # fmt: skip
+    _close(spec, "upper_arm", p["upper_arm_upright"] - p["lower_arm_upright"])
+    lower.add_site(name="spring_bottom", pos=p["spring_arm"] - p["lower_arm_front"])
+    chassis.add_site(name="spring_top", pos=p["spring_chassis"])
 
 
 @dataclass(frozen=True)
@@ -199,29 +237,9 @@ def settle(
     p = h.points
     centre = data.site("wheel_centre").xpos
     spin = _unit(data.site("spin").xpos - centre)  # outward
-
-    def point(body: str, name: str, origin: str) -> np.ndarray:
-        b = data.body(body)
-        return b.xpos + b.xmat.reshape(3, 3) @ (p[name] - p[origin])
-
-    gaps = [
-        point("tierod", "tierod_upright", "tierod_chassis")
-        - point("upright", "tierod_upright", "lower_arm_upright")
-    ]
-    if h.template == "double_wishbone":
-        springs = ("spring_chassis", "spring_arm")
-        gaps.append(
-            point("upper_arm", "upper_arm_upright", "upper_arm_front")
-            - point("upright", "upper_arm_upright", "lower_arm_upright")
-        )
-    else:
-        springs = ("strut_chassis", "strut_upright")
-        gaps.append(
-            data.site("strut_upright").xpos - point("upright", "strut_upright", "lower_arm_upright")
-        )
     low = data.body("upright").xpos
     if h.template == "double_wishbone":
-        high = point("upright", "upper_arm_upright", "lower_arm_upright")
+        high = _point(data, h, "upright", "upper_arm_upright", "lower_arm_upright")
     else:
         high = p["strut_chassis"]
     camber, toe, caster, kingpin = angles_of(spin, high - low, h.side)
@@ -232,9 +250,39 @@ def settle(
         caster_deg=caster,
         kingpin_deg=kingpin,
         spring_length_m=float(
-            np.linalg.norm(data.site(springs[0]).xpos - data.site(springs[1]).xpos)
+            np.linalg.norm(data.site("spring_top").xpos - data.site("spring_bottom").xpos)
         ),
-        closure_m=float(max(np.linalg.norm(g) for g in gaps)),
+        closure_m=closure(data, h),
         speed=float(np.max(np.abs(data.qvel))),
         axes=(centre.copy(), spin, low.copy(), np.array(high, dtype=float)),
     )
+
+
+def closure(data: mujoco.MjData, h: Hardpoints) -> float:
+    """The largest loop-closure gap of a corner's pose (m): the tie rod's and the upper
+    arm's (or the strut's) ends against their points on the upright."""
+
+    def point(body: str, name: str, origin: str) -> np.ndarray:
+        return _point(data, h, body, name, origin)
+
+    gaps = [
+        point("tierod", "tierod_upright", "tierod_chassis")
+        - point("upright", "tierod_upright", "lower_arm_upright")
+    ]
+    if h.template == "double_wishbone":
+        gaps.append(
+            point("upper_arm", "upper_arm_upright", "upper_arm_front")
+            - point("upright", "upper_arm_upright", "lower_arm_upright")
+        )
+    else:
+        gaps.append(
+            data.site("strut_upright").xpos - point("upright", "strut_upright", "lower_arm_upright")
+        )
+    return float(max(np.linalg.norm(g) for g in gaps))
+
+
+def _point(data: mujoco.MjData, h: Hardpoints, body: str, name: str, origin: str) -> np.ndarray:
+    """Where hardpoint ``name`` is now, carried by ``body`` whose origin is hardpoint
+    ``origin`` (3,), m."""
+    b = data.body(body)
+    return b.xpos + b.xmat.reshape(3, 3) @ (h.points[name] - h.points[origin])

@@ -37,8 +37,11 @@ __all__ = [
     "Pose",
     "angles",
     "axes",
+    "motion_ratio",
+    "small_motion",
     "solve",
     "sweep",
+    "wheel_rate",
 ]
 CLOSURE_TOLERANCE_M = 1e-12
 LOCKED_M = 1e-9  # a closure error above this: the linkage cannot reach the travel
@@ -180,3 +183,46 @@ def sweep(
     rows = [axes(h, pose) for pose in poses]
     grounded = kinematics.with_ground(tyre_radius_m, h.side, rows, (axes(h, down), axes(h, up)))
     return grounded.with_spring(h, (spring_length(h, down), spring_length(h, up)))
+
+
+def motion_ratio(h: Hardpoints, step_m: float = 1e-3) -> tuple[float, float]:
+    """The spring's motion ratio MR = -dL/dz at the design position and its rate
+    dMR/dz (1/m), central differences of the solved spring length L over the wheel's
+    travel z (m) by ``step_m``."""
+    x0 = solve(h, 0.0)[1]
+    down, mid, up = (spring_length(h, solve(h, z, x0)[0]) for z in (-step_m, 0.0, step_m))
+    return -(up - down) / (2 * step_m), -(up - 2 * mid + down) / step_m**2
+
+
+def wheel_rate(h: Hardpoints, spring_rate: float, preload_n: float) -> float:
+    """The wheel rate (N/m) at the design position of a spring of ``spring_rate``
+    (N/m) carrying ``preload_n`` (N, + compression): the wheel's force is the spring's
+    times MR, so its rate is k MR^2 + F dMR/dz (the preload's term: the geometry turns
+    the static force as the wheel moves)."""
+    ratio, rate = motion_ratio(h)
+    return spring_rate * ratio**2 + preload_n * rate
+
+
+def small_motion(
+    masses: tuple[float, float, float], rate: float, damping: float, kt: float, ct: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """The linear quarter car a linkage corner is for small motions: state (z_b, z_w,
+    z_b', z_w') (m, m/s: body and wheel-centre heights from rest), input (zg, zg'), A
+    (4, 4) and B (4, 2).
+
+    Args:
+        masses: (every part's mass M, the wheel's effective mass m_w, their coupling
+            m_c), kg, the kinetic energy 1/2 (M z_b'^2 + 2 m_c z_b' s' + m_w s'^2) with
+            s = z_w - z_b (``linkage.ride.masses``; a slide joint: m_c = m_w).
+        rate: the wheel rate, N/m (:func:`wheel_rate`).
+        damping: the wheel's damping c MR^2, N.s/m.
+        kt, ct: the tyre's stiffness (N/m) and damping (N.s/m).
+    """
+    total, wheel, coupling = masses
+    mass = np.array([[total - 2 * coupling + wheel, coupling - wheel], [coupling - wheel, wheel]])
+    stiffness = np.array([[rate, -rate], [-rate, rate + kt]])
+    damping_m = np.array([[damping, -damping], [-damping, damping + ct]])
+    inverse = np.linalg.inv(mass)
+    a = np.block([[np.zeros((2, 2)), np.eye(2)], [-inverse @ stiffness, -inverse @ damping_m]])
+    b = np.vstack([np.zeros((2, 2)), inverse @ np.array([[0.0, 0.0], [kt, ct]])])
+    return a, b
