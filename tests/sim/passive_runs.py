@@ -2,9 +2,12 @@
 fixed batch), with every number of their results: what ``test_passive_unchanged``
 holds to the bit against ``tests/data/passive_runs.json``.
 
-Written from a checkout before a change that must leave passive runs alone::
+Written from a checkout before a change that must leave passive runs alone, on the
+floating-point path ``make test`` pins (numpy's and OpenBLAS's AVX2 kernels, the
+Makefile's ``PINNED_FP``: AVX-512 ones round sums differently)::
 
-    python -m tests.sim.passive_runs --write
+    NPY_DISABLE_CPU_FEATURES=X86_V4,AVX512_ICL,AVX512_SPR OPENBLAS_CORETYPE=Haswell \
+        python -m tests.sim.passive_runs --write
 """
 
 from __future__ import annotations
