@@ -14,7 +14,11 @@ users run it (the scenario's settings and stop rules) for each seed, and each fi
 design is scored against its own study's truth: within 0.5 % or not.
 
 Run: python benchmarks/bench_codesign.py [--seeds 5] [--grid 41] [--sample 128]
-     [--starts 6] [--docs]
+     [--starts 6] [--jobs 1] [--truth semi-active=0.453121] [--docs]
+
+``--jobs``: seeds run in that many processes (each run is serial and deterministic, so
+the rows are the same). ``--truth NAME=F``: the study's optimum from an earlier run of
+this benchmark (it depends on the study alone, not on the GA), its search skipped.
 """
 
 from __future__ import annotations
@@ -24,6 +28,7 @@ import copy
 import statistics
 import sys
 import time
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import yaml
@@ -78,37 +83,61 @@ def truth(scen: suspga.Scenario, args) -> tuple[dict[str, float], float, int, st
     return {g.name: float(v) for g, v in zip(scen.genes, x, strict=True)}, f, sims, method
 
 
+def one_seed(label: str, seed: int) -> tuple[float, int, int, str]:
+    """A GA run of one study as ``suspga optimize`` runs it: (objective, simulations,
+    generations, stop reason)."""
+    r = suspga.optimize(studies()[label], seed=seed)
+    return r.objective, r.simulations, r.generations, r.stop_reason
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=5)
     parser.add_argument("--grid", type=int, default=41)
     parser.add_argument("--sample", type=int, default=128)
     parser.add_argument("--starts", type=int, default=6)
+    parser.add_argument("--jobs", type=int, default=1, help="processes for the seeds")
+    parser.add_argument(
+        "--truth",
+        action="append",
+        default=[],
+        metavar="NAME=F",
+        help="a study's optimum from an earlier run (its search skipped)",
+    )
     parser.add_argument("--docs", action="store_true", help="also write docs/performance.md")
     args = parser.parse_args()
+    given = {k: float(v) for k, v in (t.split("=", 1) for t in args.truth)}
     out = Report("codesign", "python benchmarks/bench_codesign.py " + " ".join(sys.argv[1:]))
     best = {}
     for label, scen in studies().items():
         t0 = time.perf_counter()
-        design, f_star, sims, method = truth(scen, args)
-        [at] = suspga.simulate(scen, [design])
-        shown = ", ".join(f"{k} {at.metrics[k]:.4g}" for k in SHOWN)
-        out.print(
-            f"{label}: truth {f_star:.6g} ({method}, {sims} simulations, "
-            f"{time.perf_counter() - t0:.0f} s)\n  at "
-            + ", ".join(f"{k} {v:.5g}" for k, v in design.items())
-            + f"\n  {shown}"
-        )
+        if label in given:
+            f_star = given[label]
+            out.print(f"{label}: truth {f_star:.6g} (given: an earlier run of this benchmark)")
+        else:
+            design, f_star, sims, method = truth(scen, args)
+            [at] = suspga.simulate(scen, [design])
+            shown = ", ".join(f"{k} {at.metrics[k]:.4g}" for k in SHOWN)
+            out.print(
+                f"{label}: truth {f_star:.6g} ({method}, {sims} simulations, "
+                f"{time.perf_counter() - t0:.0f} s)\n  at "
+                + ", ".join(f"{k} {v:.5g}" for k, v in design.items())
+                + f"\n  {shown}"
+            )
         out.print(f"  {'seed':>4} {'objective':>10} {'excess %':>9} {'sims':>5} {'gens':>5}  stop")
         rows = []
-        for seed in range(args.seeds):
-            r = suspga.optimize(scen, seed=seed)
-            excess = r.objective / f_star - 1.0
-            rows.append((excess, r.simulations))
-            out.print(
-                f"  {seed:>4} {r.objective:10.6g} {100 * excess:9.3f} {r.simulations:>5} "
-                f"{r.generations:>5}  {r.stop_reason}"
-            )
+        seeds = range(args.seeds)
+        with ProcessPoolExecutor(max_workers=args.jobs) as pool:
+            runs = pool.map(one_seed, [label] * len(seeds), seeds)
+            for seed, (objective, simulations, generations, reason) in zip(
+                seeds, runs, strict=True
+            ):
+                excess = objective / f_star - 1.0
+                rows.append((excess, simulations))
+                out.print(
+                    f"  {seed:>4} {objective:10.6g} {100 * excess:9.3f} {simulations:>5} "
+                    f"{generations:>5}  {reason}"
+                )
         within = sum(e <= WITHIN for e, _ in rows)
         out.print(
             f"  within 0.5 % of the truth at stop: {within}/{len(rows)}; median simulations "

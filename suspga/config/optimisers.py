@@ -13,7 +13,7 @@ from suspga.config.scenario import (
 )
 from suspga.config.yaml_reader import Reader, number
 from suspga.errors import InputError
-from suspga.optim.driver import STOP_DEFAULTS, StopRules
+from suspga.optim.driver import StopRules, default_stop
 from suspga.optim.ga import MODES, GAParams, default_population, params_for
 from suspga.optim.pareto_spec import ParetoSpec
 from suspga.ride.objectives import (
@@ -134,7 +134,7 @@ def read_ga(data: Any, file: str, genes: int) -> GASpec:
         batch=_whole(r, "batch", base.batch, minimum=0, maximum=MAX_POPULATION),
         **rates,
     )
-    defaults = STOP_DEFAULTS[base.mode]
+    defaults = default_stop(base.mode, genes)
     stop = StopRules(
         converge_rtol=r.number("converge_rtol", defaults.converge_rtol, minimum=0.0),
         stall_generations=_whole(

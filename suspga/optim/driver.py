@@ -5,12 +5,18 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from suspga.optim.ga import GAParams, GAState, GeneticAlgorithm, children, is_wide
-from suspga.optim.polish import compass_certifies, compass_search, edge_search, on_edge
+from suspga.optim.polish import (
+    compass_certifies,
+    compass_search,
+    edge_search,
+    on_edge,
+    other_starts,
+)
 from suspga.optim.problem import CachedObjective
 from suspga.optim.termination import (
     Converged,
@@ -86,6 +92,20 @@ STOP_DEFAULTS = {
     "gaot": StopRules(converge_rtol=1e-3, stall_generations=0),
     "suspga": StopRules(converge_rtol=0.0, stall_generations=12, model_rtol=1e-5),
 }
+STALL_PER_GENE = 6  # suspga's stall window: 6 generations a gene, the two genes' 12 at least
+
+
+def default_stop(mode: str, genes: int) -> StopRules:
+    """The mode's stopping rules for ``genes`` free genes: gaot's as the report's;
+    suspga's stall window grows with the genes as its population does
+    (``ga.default_population``), STALL_PER_GENE generations a gene and no fewer than
+    for two (12 for two genes, 24 for four, 36 for six): a narrow generation breeds two
+    children whatever the genes, and a window of 12 (24 children) stopped four-gene
+    studies short of their optimum (docs/optimisation.md)."""
+    base = STOP_DEFAULTS[mode]
+    if mode != "suspga":
+        return base
+    return replace(base, stall_generations=max(base.stall_generations, STALL_PER_GENE * genes))
 
 
 POLISH_STEP, POLISH_MIN_STEP = 0.02, 0.001  # of each gene's range (GAParams.polish)
@@ -292,6 +312,20 @@ def _final_polish(
     if (moved or not searched) and on_edge(problem, x):
         x, f = edge_search(problem, x, f, step=POLISH_STEP, min_step=EDGE_MIN_STEP,
                            max_simulations=left())  # fmt: skip
+    if on_edge(problem, x):
+        # an edge can hold other local minima: the edge search again from the run's
+        # best designs elsewhere (polish.other_starts), the best answer kept, within
+        # a budget of their own as large as the polish's
+        second = problem.simulations
+        for start in other_starts(problem, x):
+            spare = budget - (problem.simulations - second)
+            if spare <= 0:
+                break
+            x_edge, f_edge = edge_search(problem, start, float(problem(start[None])[0]),
+                                         step=POLISH_STEP, min_step=EDGE_MIN_STEP,
+                                         max_simulations=spare)  # fmt: skip
+            if f_edge < f:
+                x, f = x_edge, f_edge
     return x, f
 
 

@@ -133,6 +133,8 @@ def _lengths(h: float, longer: int, m: int, min_step: float) -> np.ndarray:
 
 
 EDGE = 0.02  # a bound within this relative distance of the best is on its edge
+# the edge search's other starts: how many, and how far apart (max-norm, of the box)
+EDGE_STARTS, EDGE_SPREAD = 3, 0.15
 
 
 def on_edge(problem: CachedObjective, x: np.ndarray) -> bool:
@@ -213,3 +215,23 @@ def edge_search(
     except Spent:
         pass
     return best[0], best[1]
+
+
+def other_starts(
+    problem: CachedObjective, x: np.ndarray, count: int = EDGE_STARTS, spread: float = EDGE_SPREAD
+) -> np.ndarray:
+    """Up to ``count`` (k, d) of the best designs evaluated, best first, each farther
+    than ``spread`` of the box (max-norm, normalised) from ``x`` (d,) and from the
+    ones before it: where a local search along an edge could end elsewhere. Only
+    designs with a finite objective count."""
+    space = problem.space
+    chosen = [space.normalise(np.asarray(x, dtype=float))]
+    starts = []
+    for row in problem.ranked():
+        if len(starts) == count or not np.isfinite(problem.lookup(row)[0]):
+            break
+        u = space.normalise(row)
+        if all(np.max(np.abs(u - c)) > spread for c in chosen):
+            chosen.append(u)
+            starts.append(row)
+    return np.array(starts).reshape(-1, space.dim)

@@ -159,6 +159,12 @@ class CachedObjective:
         key = min(self._cache, key=lambda k: self._cache[k][0])
         return np.frombuffer(key, dtype=float).copy()
 
+    def ranked(self) -> np.ndarray:
+        """(n, d) genes of every design evaluated, lowest objective first (ties in the
+        order they were evaluated; a failed design, +inf, last)."""
+        keys = sorted(self._cache, key=lambda k: self._cache[k][0])
+        return np.array([np.frombuffer(k, dtype=float) for k in keys]).reshape(-1, self.space.dim)
+
     def split(self, x: np.ndarray) -> tuple[float, np.ndarray]:
         """One design (d,)'s objective before its penalty and its constraints' relative
         violations (m,) (:attr:`parts`), from the cache (evaluated first if it is not

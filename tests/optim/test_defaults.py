@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from suspga import config
-from suspga.optim.driver import STOP_DEFAULTS, run_ga
+from suspga.optim.driver import STOP_DEFAULTS, default_stop, run_ga
 from suspga.optim.problem import CachedObjective, DesignSpace
 from suspga.reference.landscape import landscape
 from suspga.ride.objectives import objective
@@ -119,3 +119,16 @@ def test_the_polish_only_improves_and_is_counted():
     assert after.history[-1].best == after.objective
     assert after.objective <= before.objective
     assert after.simulations > before.simulations
+
+
+def test_the_stall_window_grows_with_the_genes_as_the_population_does():
+    """Six generations a gene, twelve at least; gaot has none; a scenario's own wins."""
+    assert [default_stop("suspga", d).stall_generations for d in (1, 2, 3, 4, 6)] == [
+        12, 12, 18, 24, 36,
+    ]  # fmt: skip
+    assert default_stop("gaot", 4) == STOP_DEFAULTS["gaot"]
+    four = {"ks": [10000, 40000], "cs": [500, 3000], "ms": [200, 400], "mus": [20, 50]}
+    assert config.from_mapping(sine_mapping(design=four)).ga.stop.stall_generations == 24
+    assert config.from_mapping(sine_mapping()).ga.stop.stall_generations == 12
+    own = sine_mapping(design=four, ga={"stall_generations": 12})
+    assert config.from_mapping(own).ga.stop.stall_generations == 12

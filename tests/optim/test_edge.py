@@ -1,7 +1,9 @@
 """The polish's edge search on a curved constraint edge, against the optimum in closed
 form: a linear objective over a disc, whose minimum is where the gradient points into
 the disc's centre. The compass search alone stalls on such an edge (its steps leave the
-disc and the penalty refuses them); the edge search follows it."""
+disc and the penalty refuses them); the edge search follows it. An edge with two local
+minima: the edge search ends in the one it starts by, the polish's other starts find
+the better."""
 
 from __future__ import annotations
 
@@ -10,7 +12,8 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from suspga.optim.polish import compass_search, edge_search, on_edge
+from suspga.optim.driver import POLISH_STEP, _final_polish
+from suspga.optim.polish import EDGE_SPREAD, compass_search, edge_search, on_edge, other_starts
 from suspga.optim.problem import CachedObjective, DesignSpace
 from suspga.ride.objectives import Constraint, ObjectiveSpec, design_parts, objective
 
@@ -71,3 +74,57 @@ def test_an_objective_without_constraints_has_no_edge():
     assert p.parts is None and not on_edge(p, START)
     inside = problem()
     assert not on_edge(inside, CENTRE)  # a bound far from being reached
+
+
+def floor(x: np.ndarray) -> np.ndarray:
+    """A wavy floor over [0, 2]: local minima 0.225 near x = 0.5 and 0.275 near 1.5."""
+    return 0.5 + 0.3 * np.cos(2 * np.pi * x) + 0.05 * x
+
+
+def wavy() -> CachedObjective:
+    """Minimise y over the box [0, 2]^2 above the floor (clearance y / floor >= 1)."""
+    spec = ObjectiveSpec(
+        kind="weighted", weights={"height": 1.0}, constraints=(Constraint("clearance", low=1.0),)
+    )
+
+    def evaluate(designs):
+        x = np.array([[d["x"], d["y"]] for d in designs])
+        metrics = {"height": x[:, 1], "clearance": x[:, 1] / floor(x[:, 0])}
+        metrics["objective"] = objective(metrics, spec)
+        return SimpleNamespace(metrics=metrics, failure=(None,) * len(designs))
+
+    space = DesignSpace(("x", "y"), np.zeros(2), np.full(2, 2.0))
+    return CachedObjective(evaluate, space, parts=design_parts(spec))
+
+
+BY_THE_WORSE = np.array([1.5, 0.28])  # on the edge above the worse minimum
+
+
+def test_the_edge_search_ends_in_the_minimum_it_starts_by():
+    p = wavy()
+    f0 = float(p(BY_THE_WORSE[None])[0])
+    _, f = edge_search(p, BY_THE_WORSE, f0, step=0.02, min_step=1e-4, max_simulations=400)
+    assert f > 0.27
+
+
+def test_the_polish_starts_again_from_the_runs_other_good_designs():
+    p = wavy()
+    p(np.array([[0.45, 0.6], [0.55, 0.7], [1.45, 0.4]]))  # what the GA had seen
+    f0 = float(p(BY_THE_WORSE[None])[0])
+    _, f = _final_polish(p, 1, BY_THE_WORSE, f0, POLISH_STEP, budget=400)
+    assert f == pytest.approx(float(floor(np.linspace(0.4, 0.6, 20001)).min()), rel=1e-3)
+
+
+def test_the_other_starts_are_the_best_designs_far_apart():
+    p = wavy()
+    designs = np.array([[0.45, 0.6], [0.5, 0.62], [0.55, 0.7], [1.45, 0.4], [1.0, 1.9]])
+    p(designs)
+    p(np.array([[1.0, 0.01]]))  # infeasible: penalised, but finite
+    starts = other_starts(p, BY_THE_WORSE)
+    space = p.space
+    chosen = space.normalise(np.vstack([BY_THE_WORSE, starts]))
+    gaps = np.abs(chosen[:, None] - chosen[None]).max(axis=2)
+    assert np.all(gaps[np.triu_indices(len(chosen), 1)] > EDGE_SPREAD)
+    np.testing.assert_array_equal(starts[0], [0.45, 0.6])  # the best far from the start
+    values = [p.lookup(s)[0] for s in starts]
+    assert values == sorted(values)
