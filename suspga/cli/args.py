@@ -209,6 +209,18 @@ def build_parser() -> argparse.ArgumentParser:
     kin.add_argument("--json", action="store_true", help="print one JSON object")
     kin.add_argument("--plot", type=Path, metavar="PNG", help="write the curves")
 
+    hps = commands.add_parser(
+        "hardpoints",
+        help="move a linkage corner's hardpoints to meet kinematic targets (GA, MuJoCo)",
+        description="A hardpoint study: the hardpoint coordinates named under design: are "
+        "genes, each design swept in MuJoCo at its design position, the objective the "
+        "targets' squared deviations (camber gain, bump steer, motion ratio, roll centre) "
+        "under the windows; the GA with its defaults and stop rules.",
+    )
+    hps.add_argument("study", type=Path, help="the study (YAML)")
+    hps.add_argument("--seed", type=int, help="the GA's seed (default: the study's)")
+    hps.add_argument("--json", action="store_true", help="print one JSON object")
+
     ins = commands.add_parser(
         "inspect",
         help="what is in a run log",

@@ -650,6 +650,48 @@ def cmd_kinematics(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
     return 0
 
 
+def cmd_hardpoints(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
+    from suspga.linkage import study as hardpoint_study
+
+    if args.seed is not None and args.seed < 0:
+        raise InputError("must be a whole number, 0 or more", file="--seed")
+    study = hardpoint_study.load(args.study)
+    got = hardpoint_study.run(study, args.seed)
+    r = got.result
+    payload = {
+        "study": study.name,
+        "best": got.design,
+        "objective": got.metrics["objective"],
+        "metrics": {k: v for k, v in got.metrics.items() if k != "objective"},
+        "targets": {k: {"value": v, "scale": s} for k, (v, s) in study.targets.items()},
+        "stop_reason": r.stop_reason,
+        "generations": r.history[-1].generation,
+        "evaluations": r.evaluations,
+        "simulations": r.simulations,
+    }
+
+    def table(out: IO[str]) -> None:
+        out.write(
+            f"study     {study.name}  ({args.study})\nGA        stopped ({r.stop_reason}) after "
+            f"{payload['generations']} generations, {r.evaluations} evaluations, "
+            f"{r.simulations} sweeps\n\nbest design\n"
+        )
+        space = study.space
+        for name, value, low, high in zip(space.names, r.best, space.low, space.high, strict=True):
+            out.write(f"  {name:<24}{value:10.5f} m   within [{low:g}, {high:g}]\n")
+        out.write(f"\n{'metric':<32}{'value':>12}{'target':>10}\n")
+        for name, value in payload["metrics"].items():
+            if name.endswith("_deviation"):
+                continue
+            target = study.targets.get(name)
+            shown = f"{target[0]:10g}" if target else ""
+            out.write(f"{name:<32}{value:12.5g}{shown}\n")
+        out.write(f"{'objective':<32}{payload['objective']:12.5g}\n")
+
+    emit(out, payload, as_json=args.json, table=table)
+    return 0
+
+
 def cmd_inspect(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
     record = read_log(args.log)
     start, end = record.time_span_ns
@@ -724,6 +766,7 @@ COMMANDS = {
     "report": cmd_report,
     "inspect": cmd_inspect,
     "kinematics": cmd_kinematics,
+    "hardpoints": cmd_hardpoints,
     "layout": cmd_layout,
     "iri": cmd_iri,
     "road": cmd_road,

@@ -90,6 +90,8 @@ class Kinematics:
         closure_error_m: the largest loop-closure gap of each pose.
         camber_gain_deg_per_m, bump_steer_deg_per_m: d camber / d travel and d toe /
             d travel at the design position (central difference, 5 mm each way).
+        motion_ratio_design: the motion ratio at the design position (the same
+            central difference of the spring's length).
         tyre_radius_m: the loaded radius the ground quantities take (None: not given,
             and they are None).
         roll_centre_height_m, scrub_radius_m, trail_m: per travel (:func:`at_ground`,
@@ -110,6 +112,7 @@ class Kinematics:
     closure_error_m: np.ndarray
     camber_gain_deg_per_m: float
     bump_steer_deg_per_m: float
+    motion_ratio_design: float = float("nan")
     tyre_radius_m: float | None = None
     roll_centre_height_m: np.ndarray | None = None
     scrub_radius_m: np.ndarray | None = None
@@ -127,6 +130,7 @@ class Kinematics:
         }  # fmt: skip
         out["camber_gain_deg_per_m"] = self.camber_gain_deg_per_m
         out["bump_steer_deg_per_m"] = self.bump_steer_deg_per_m
+        out["motion_ratio_design"] = self.motion_ratio_design
         if self.tyre_radius_m is not None:
             out["tyre_radius_m"] = self.tyre_radius_m
             for k in ("roll_centre_height_m", "scrub_radius_m", "trail_m"):
@@ -228,6 +232,7 @@ def sweep(
         closure_error_m=np.array([p.closure_m for p in rows]),
         camber_gain_deg_per_m=(up.camber_deg - down.camber_deg) / span,
         bump_steer_deg_per_m=(up.toe_deg - down.toe_deg) / span,
+        motion_ratio_design=(down.spring_length_m - up.spring_length_m) / span,
     )
     grounded = kinematics.with_ground(
         tyre_radius_m, h.side, [p.axes for p in rows], (down.axes, up.axes)

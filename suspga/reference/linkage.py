@@ -179,6 +179,7 @@ def sweep(
         closure_error_m=np.array([pose.error_m for pose in poses]),
         camber_gain_deg_per_m=gain[0],
         bump_steer_deg_per_m=gain[1],
+        motion_ratio_design=(spring_length(h, down) - spring_length(h, up)) / (2 * step),
     )
     rows = [axes(h, pose) for pose in poses]
     grounded = kinematics.with_ground(tyre_radius_m, h.side, rows, (axes(h, down), axes(h, up)))

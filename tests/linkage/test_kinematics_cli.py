@@ -17,6 +17,7 @@ from tests.linkage.test_geometry import FILES, parallelogram
 KEYS = {
     "travel_m", "camber_deg", "toe_deg", "caster_deg", "kingpin_deg", "spring_length_m",
     "motion_ratio", "closure_error_m", "camber_gain_deg_per_m", "bump_steer_deg_per_m",
+    "motion_ratio_design",
 }  # fmt: skip
 
 
@@ -39,6 +40,7 @@ def test_the_sweep_matches_the_geometric_reference(template, tmp_path):
     for name in ("camber_gain_deg_per_m", "bump_steer_deg_per_m"):
         # a 10 mm central difference: 0.001 deg of pose error is 0.1 deg/m
         assert got[name] == pytest.approx(getattr(reference, name), abs=0.2), name
+    assert got["motion_ratio_design"] == pytest.approx(reference.motion_ratio_design, abs=1e-4)
     assert_png(plot)
 
 
