@@ -656,6 +656,8 @@ def cmd_hardpoints(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
     if args.seed is not None and args.seed < 0:
         raise InputError("must be a whole number, 0 or more", file="--seed")
     study = hardpoint_study.load(args.study)
+    if study.pareto is not None:
+        return _hardpoint_front(study, args, out)
     got = hardpoint_study.run(study, args.seed)
     r = got.result
     payload = {
@@ -687,6 +689,39 @@ def cmd_hardpoints(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
             shown = f"{target[0]:10g}" if target else ""
             out.write(f"{name:<32}{value:12.5g}{shown}\n")
         out.write(f"{'objective':<32}{payload['objective']:12.5g}\n")
+
+    emit(out, payload, as_json=args.json, table=table)
+    return 0
+
+
+def _hardpoint_front(study, args: argparse.Namespace, out: IO[str]) -> int:
+    """``suspga hardpoints`` on an NSGA-II study: the front, a design a line."""
+    from suspga.linkage import study as hardpoint_study
+
+    r = hardpoint_study.run_pareto(study, args.seed)
+    names, objectives = study.space.names, study.pareto.objectives
+    front = [
+        {"design": dict(zip(names, map(float, x), strict=True)),
+         "objectives": dict(zip(objectives, map(float, f), strict=True))}
+        for x, f in zip(r.genes, r.objectives, strict=True)
+    ]  # fmt: skip
+    payload = {
+        "study": study.name, "front": front, "hypervolume": r.hypervolume,
+        "reference": [float(v) for v in r.reference], "generations": study.pareto.generations,
+        "evaluations": r.evaluations, "simulations": r.simulations, "stop_reason": r.stop_reason,
+    }  # fmt: skip
+
+    def table(out: IO[str]) -> None:
+        out.write(
+            f"study     {study.name}  ({args.study})\nNSGA-II   {r.stop_reason}: "
+            f"{len(front)} designs on the front, hypervolume {r.hypervolume:.6g}, "
+            f"{r.evaluations} evaluations, {r.simulations} sweeps\n\n"
+        )
+        columns = (*names, *objectives)
+        width = max(12, *(len(n) + 2 for n in columns))
+        out.write("".join(f"{n:>{width}}" for n in columns) + "\n")
+        for x, f in zip(r.genes, r.objectives, strict=True):
+            out.write("".join(f"{v:{width}.6g}" for v in (*x, *f)) + "\n")
 
     emit(out, payload, as_json=args.json, table=table)
     return 0

@@ -67,6 +67,8 @@ class Study:
         targets: metric -> (value, scale).
         tyre_radius_m: for the ground metrics, or None.
         ga: the GA's settings (``config.optimisers.read_ga``).
+        pareto: for ``algorithm: nsga2``, the NSGA-II study (``optim.pareto_spec``);
+            None for the GA.
     """
 
     name: str
@@ -77,6 +79,7 @@ class Study:
     targets: Mapping[str, tuple[float, float]]
     tyre_radius_m: float | None
     ga: Any
+    pareto: Any = None
 
 
 def file_genes(study: Study) -> np.ndarray:
@@ -137,13 +140,16 @@ class Evaluator:
         return [m for m in METRICS if ground or m not in GROUND]
 
 
-TOP_KEYS = {"name", "hardpoints", "tyre_radius", "design", "objective", "ga"}
+TOP_KEYS = {"name", "hardpoints", "tyre_radius", "design", "objective", "ga", "algorithm",
+            "objectives", "constraints", "nsga2"}  # fmt: skip
 
 
 def load(path: str | Path) -> Study:
     """A study file, checked: every problem one :class:`InputError` naming the file
-    and key."""
-    from suspga.config.optimisers import read_ga
+    and key. ``algorithm: nsga2`` takes ``objectives`` (two or more metrics, a target's
+    ``<metric>_deviation`` among them), ``constraints`` (windows) and ``nsga2`` as a
+    scenario's NSGA-II study does; targets are then optional."""
+    from suspga.config.optimisers import ALGORITHMS, read_ga, read_pareto
 
     path = Path(path)
     source = str(path)
@@ -161,16 +167,20 @@ def load(path: str | Path) -> Study:
     available = {m for m in METRICS if radius is not None or m not in GROUND}
     targets = _targets(objective_r.raw("targets", {}), source, available)
     constraints = _windows(objective_r.raw("constraints", {}), source, available)
-    if not targets:
+    pareto = None
+    if r.choice("algorithm", ALGORITHMS, "ga") == "nsga2":
+        metrics = (*sorted(available), *(f"{m}_deviation" for m in targets))
+        pareto = read_pareto(r, source, SimpleNamespace(name="hardpoint study", metrics=metrics))
+    elif not targets:
         raise InputError("needs at least one target", file=source, key="objective.targets")
-    spec = ObjectiveSpec(
-        kind="weighted",
-        weights={f"{m}_deviation": 1.0 for m in targets},
-        constraints=constraints,
-    )
+    if targets:
+        spec = ObjectiveSpec(kind="weighted", weights={f"{m}_deviation": 1.0 for m in targets},
+                             constraints=constraints)  # fmt: skip
+    else:
+        spec = ObjectiveSpec(kind="metric", metric=pareto.objectives[0], constraints=constraints)
     ga = read_ga(r.raw("ga", {}), source, space.dim)
     name = r.string("name", path.stem)
-    return Study(name, source, corner, space, spec, targets, radius, ga)
+    return Study(name, source, corner, space, spec, targets, radius, ga, pareto)
 
 
 def _genes(raw: Any, source: str, corner: hp.Hardpoints) -> DesignSpace:
@@ -280,3 +290,15 @@ def run(study: Study, seed: int | None = None, problem: Any = None) -> StudyResu
     result = run_ga(problem, params, rng, stop=study.ga.stop)
     _, metrics, _ = problem.lookup(result.best)
     return StudyResult(study.space.design(result.best), dict(metrics), result)
+
+
+def run_pareto(study: Study, seed: int | None = None, problem: Any = None) -> Any:
+    """NSGA-II on a study with ``algorithm: nsga2`` (``optim.pareto.run_nsga2``: the
+    front of every feasible design no other dominates); ``seed`` as :func:`run`'s,
+    None for the ``nsga2`` section's."""
+    from suspga.optim.pareto import run_nsga2
+
+    problem = problem_of(study) if problem is None else problem
+    spec = study.pareto
+    rng = np.random.default_rng(spec.seed if seed is None else seed)
+    return run_nsga2(problem, spec, rng)

@@ -8,6 +8,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
@@ -76,6 +77,8 @@ def test_a_short_run_improves_on_the_files_points(tmp_path):
         ({"objective": {"targets": {"bump_steer_deg_per_m": {"value": 0}},
                         "constraints": {"motion_ratio_design": {}}}},
          "objective.constraints.motion_ratio_design.max"),
+        ({"algorithm": "nsga2", "objectives": ["bump_steer_deg_per_m", "nope"]}, "objectives[1]"),
+        ({"algorithm": "nsga2", "objectives": ["bump_steer_deg_per_m"]}, "objectives"),
         ({"hardpoints": "missing.json"}, None),
     ],
 )  # fmt: skip
@@ -85,3 +88,31 @@ def test_bad_input_is_one_line_and_exit_2(tmp_path, changes, key):
     assert status == 2 and out == ""
     assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
     assert (key or "missing.json") in err
+
+
+FRONT = ROOT / "scenarios" / "hardpoints" / "hmmwv_front_roll_centre.yaml"
+
+
+def test_nsga2_gives_a_front_of_designs_no_other_dominates(tmp_path):
+    data = yaml.safe_load(FRONT.read_text())
+    data["hardpoints"] = str(FRONT.parent / data["hardpoints"])
+    data["nsga2"] = {"population": 6, "generations": 2, "seed": 3}
+    path = tmp_path / "front.yaml"
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    status, out, err = run_cli(["hardpoints", str(path), "--json"])
+    assert status == 0, err
+    got = json.loads(out)
+    names = data["objectives"]
+    points = [[p["objectives"][n] for n in names] for p in got["front"]]
+    assert len(points) >= 1 and got["simulations"] <= 6 * 3
+    for i, a in enumerate(points):
+        for j, b in enumerate(points):
+            b_a = np.array(b) - np.array(a)
+            dominated = bool(np.all(b_a <= 0) and np.any(b_a < 0))
+            assert i == j or not dominated
+    # each point is what a fresh evaluation of its design gives, and feasible
+    s = study.load(path)
+    again = study.Evaluator(s).evaluate([p["design"] for p in got["front"]])
+    for k, n in enumerate(names):
+        assert again.metrics[n].tolist() == [p[k] for p in points]
+    assert all(v <= -10.0 for v in again.metrics["camber_gain_deg_per_m"])
