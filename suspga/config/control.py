@@ -82,8 +82,6 @@ def _read_one(
         )
     r = Reader(veh.raw(key), veh.file, veh.sub(key), KEYS)
     law = r.choice("law", LAWS)
-    if law == "lqr" and kind.name != "quarter_car":
-        raise r.error("law", f"lqr solves the quarter car's gain; not available on the {kind.name}")
     rate = r.number("rate_hz", positive=True)
     delay = r.number("delay_s", 0.0, minimum=0.0)
     used = parameter_names(law)
@@ -176,15 +174,16 @@ def check_control(scenario: Any, genes: Mapping[str, Any]) -> None:
             if name in low and not (low[name] > 0 and math.isfinite(high[name])):
                 raise InputError("must be positive", file=file, key=f"{key}.{name}")
         if spec.law == "lqr":
-            _check_gain(scenario, prefix, low, f"{key}.weights")
+            _check_gain(scenario, corner, low, f"{key}.weights")
 
 
-def _check_gain(scenario: Any, prefix: str, low: Mapping[str, float], key: str) -> None:
-    """The base design's LQR gain, with each weight at its lowest: weights that leave
-    the Riccati equation without a stabilising solution are refused here, not found
-    design by design in the run."""
+def _check_gain(scenario: Any, corner: Any, low: Mapping[str, float], key: str) -> None:
+    """The base design's LQR gain on its corner's quarter car, with each weight at its
+    lowest: weights that leave the Riccati equation without a stabilising solution are
+    refused here, not found design by design in the run."""
+    prefix = corner.prefix
     params = {**scenario.parameters(), **{prefix + k: v for k, v in low.items()}}
     try:
-        lqr.gain(params, prefix)
+        lqr.gain(params, prefix, corner.quarter_car)
     except ValueError as exc:
         raise InputError(str(exc), file=scenario.source, key=key) from None

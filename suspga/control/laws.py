@@ -32,7 +32,8 @@ first-order lag of corner frequency ``bandwidth_hz`` (0: none):
 - ``skyhook_active``: F = -c_sky v_body, the ideal skyhook.
 - ``lqr``: full state feedback F = -K x from the design's linear model
   (:mod:`.lqr`), the gain K solved per design from weights on the body's acceleration,
-  the travel, the dynamic tyre load and the force.
+  the travel, the dynamic tyre load and the force; on the seat, half and full cars
+  each corner's gain is its own quarter car's (decentralised).
 
 What the laws read (:class:`Sensed`): the body's and the wheel's velocities, the body's
 acceleration as an accelerometer averaged over the last timestep gives it, and (for
@@ -47,7 +48,7 @@ command takes effect a semi-active damper is at c_min and an actuator at 0 N.
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -161,15 +162,19 @@ def parameter_names(law: str) -> tuple[str, ...]:
 
 
 def law_values(
-    law: str, designs: Sequence[Mapping[str, float]], prefix: str = ""
+    law: str,
+    designs: Sequence[Mapping[str, float]],
+    prefix: str = "",
+    plant_of: Callable[[Mapping[str, float]], Mapping[str, float]] | None = None,
 ) -> tuple[dict[str, np.ndarray], list[str | None]]:
     """The numbers :func:`command` takes for every design of a batch: parameter name
-    -> (n,), and for ``lqr`` each design's ``gain`` (n, 5); and per design None or why
+    -> (n,), and for ``lqr`` each design's ``gain`` (n, 5) from its corner's quarter
+    car (``plant_of``, as :func:`suspga.control.lqr.gain`); and per design None or why
     it has no controller (an LQR gain that cannot be solved)."""
     values = {name: np.array([d[prefix + name] for d in designs]) for name in _NEEDS[law]}
     why: list[str | None] = [None] * len(designs)
     if law == "lqr":
-        values["gain"], why = lqr.gains(designs, prefix)
+        values["gain"], why = lqr.gains(designs, prefix, plant_of)
     return values, why
 
 

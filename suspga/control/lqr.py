@@ -2,9 +2,13 @@
 its own linear model with ``scipy.linalg.solve_continuous_are``.
 
 The plant is the design's corner with its passive spring and no passive damper (the
-actuator replaces it), the state x = [travel, v_body, tire_deflection, v_wheel, F] from
-static equilibrium (m, m/s, N; travel = x_s - x_w, tire_deflection = x_w - zg, F the
-actuator's force along the extension), the input the actuator's command u (N) and the
+actuator replaces it): the quarter car itself, or on the seat, half and full cars the
+corner's own quarter car (``Corner.quarter_car``: its spring, tyre and unsprung mass
+and the sprung mass its spring carries at rest), so that each corner's controller is
+decentralised, reading its own corner's state as the quarter car's does. The state
+x = [travel, v_body, tire_deflection, v_wheel, F] from static equilibrium (m, m/s, N;
+travel = x_s - x_w, tire_deflection = x_w - zg, F the actuator's force along the
+extension), the input the actuator's command u (N) and the
 road's velocity zg' the disturbance::
 
     x' = A x + B u + E zg'
@@ -23,7 +27,7 @@ it, and what they cost shows in the run.
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 
 import numpy as np
 from scipy.linalg import solve_continuous_are
@@ -59,14 +63,21 @@ def lagged_plant(params: Mapping[str, float], tau: float) -> tuple[np.ndarray, n
     return a, b
 
 
-def gain(params: Mapping[str, float], prefix: str = "") -> np.ndarray:
+def gain(
+    params: Mapping[str, float],
+    prefix: str = "",
+    plant_of: Callable[[Mapping[str, float]], Mapping[str, float]] | None = None,
+) -> np.ndarray:
     """The state feedback gain K (5,) of one design (u = -K x, N per unit of state;
     its last entry, on the actuator's force, 0 without a lag).
 
     Args:
-        params: the design's numbers: :data:`PLANT`, the law's weights
-            (``<prefix>weight_body_accel`` ...) and its ``<prefix>bandwidth_hz``.
+        params: the design's numbers: the law's weights (``<prefix>weight_body_accel``
+            ...) and its ``<prefix>bandwidth_hz``, and :data:`PLANT` (or what
+            ``plant_of`` reads).
         prefix: the corner's parameter prefix.
+        plant_of: the design's parameters -> the corner's :data:`PLANT` numbers
+            (``Corner.quarter_car``); None: ``params`` holds them.
 
     Raises:
         ValueError: the weights give no stabilising solution (a force weight and a
@@ -77,17 +88,18 @@ def gain(params: Mapping[str, float], prefix: str = "") -> np.ndarray:
         for k in ("weight_body_accel", "weight_travel", "weight_tire_load", "weight_force")
     )
     bandwidth = float(params.get(prefix + "bandwidth_hz", 0.0))
-    ks, kt, ms = float(params["ks"]), float(params["kt"]), float(params["ms"])
+    corner = params if plant_of is None else plant_of(params)
+    ks, kt, ms = float(corner["ks"]), float(corner["kt"]), float(corner["ms"])
     # a_body = c_acc x (+ d_acc u without a lag)
     c_acc = np.array([-ks / ms, 0.0, 0.0, 0.0, 1.0 / ms])
     weights = np.diag([q_t, 0.0, q_l * kt**2, 0.0, 0.0])
     if bandwidth > 0:
-        a, b = lagged_plant(params, 1.0 / (2 * np.pi * bandwidth))
+        a, b = lagged_plant(corner, 1.0 / (2 * np.pi * bandwidth))
         q, rr, n = q_a * np.outer(c_acc, c_acc) + weights, r, np.zeros(NSTATE)
         if not rr > 0:
             raise ValueError("the force weight is 0: an actuator with a lag needs one")
     else:
-        a, b = plant(params)
+        a, b = plant(corner)
         c4, d_acc = c_acc[:4], c_acc[4]
         q = q_a * np.outer(c4, c4) + weights[:4, :4]
         rr, n = q_a * d_acc**2 + r, q_a * d_acc * c4
@@ -105,15 +117,17 @@ def gain(params: Mapping[str, float], prefix: str = "") -> np.ndarray:
 
 
 def gains(
-    designs: Sequence[Mapping[str, float]], prefix: str = ""
+    designs: Sequence[Mapping[str, float]],
+    prefix: str = "",
+    plant_of: Callable[[Mapping[str, float]], Mapping[str, float]] | None = None,
 ) -> tuple[np.ndarray, list[str | None]]:
     """Every design's gain, (n, 5), and per design None or why it has none (its gain
-    is then 0: the design is reported failed)."""
+    is then 0: the design is reported failed); ``plant_of`` as :func:`gain`."""
     out = np.zeros((len(designs), NSTATE))
     why: list[str | None] = [None] * len(designs)
     for i, d in enumerate(designs):
         try:
-            out[i] = gain(d, prefix)
+            out[i] = gain(d, prefix, plant_of)
         except ValueError as exc:
             why[i] = f"no LQR gain: {exc}"
     return out, why

@@ -29,7 +29,7 @@ on the flat approach until they reach the road's start.
 from __future__ import annotations
 
 import itertools
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -40,6 +40,8 @@ from suspga.control import ACTIVE, ControlSpec, Sensed, command, initial_command
 from suspga.control.compose import with_controls
 from suspga.reference.nonlinear import _elevation, road_kinks_s
 from suspga.vehicles import half_car as hc
+from suspga.vehicles import quarter_car as qc
+from suspga.vehicles import quarter_car_seat as qcs
 from suspga.vehicles.base import GRAVITY_MPS2
 from suspga.vehicles.quarter_car import QuarterCarResponses
 from suspga.vehicles.quarter_car_seat import SeatCarResponses
@@ -60,12 +62,15 @@ class Tyre:
 @dataclass(frozen=True)
 class ControlledCorner:
     """A controlled corner: its parameter prefix and controller, the body point above
-    it (b, (n,): its height b.q) and its tyre's index."""
+    it (b, (n,): its height b.q), its tyre's index and, for ``lqr``, the design's
+    parameters -> its quarter car's (``Corner.quarter_car``; None: the parameters
+    are the quarter car's)."""
 
     prefix: str
     spec: ControlSpec
     body: np.ndarray
     tyre: int
+    plant_of: Callable[[Mapping[str, float]], Mapping[str, float]] | None = None
 
 
 def run(
@@ -107,7 +112,7 @@ def run(
     minv = np.linalg.inv(m)
     laws = []
     for corner in corners:
-        values, why = law_values(corner.spec.law, [params], corner.prefix)
+        values, why = law_values(corner.spec.law, [params], corner.prefix, corner.plant_of)
         if why[0] is not None:
             raise ValueError(why[0])
         active = corner.spec.law in ACTIVE
@@ -272,7 +277,8 @@ def _one_wheel(
         k += params["ks_seat"] * np.outer(cushion, cushion)
         c += params["cs_seat"] * np.outer(cushion, cushion)
     body = np.eye(n)[0]
-    corner = ControlledCorner("", spec, body, 0)
+    own = (qcs if seat else qc).CORNERS[0]
+    corner = ControlledCorner("", spec, body, 0, own.quarter_car)
     r = run(np.diag(masses), c, k, [Tyre(1, kt, ct)], [corner], params, road, speed_mps, time_s)
     q, v = r["q"], r["v"]
     common = {
@@ -345,7 +351,9 @@ def half_car(
         "front_": (np.array([1.0, -a, 0.0, 0.0]), 0),
         "rear_": (np.array([1.0, b, 0.0, 0.0]), 1),
     }
-    corners = [ControlledCorner(prefix, spec, *bodies[prefix]) for prefix, spec in controls]
+    own = {c.prefix: c.quarter_car for c in hc.CORNERS}
+    corners = [ControlledCorner(prefix, spec, *bodies[prefix], own[prefix])
+               for prefix, spec in controls]  # fmt: skip
     r = run(m, c, k, tyres, corners, params, road, speed_mps, time_s)
     q, v, acc = r["q"], r["v"], r["acc"]
     zf, zr = q[:, 2], q[:, 3]
@@ -394,7 +402,9 @@ def full_car(
         body = np.zeros(7)
         body[:3] = 1.0, -x, y  # the body point above the wheel: z - x theta + y phi
         bodies[f"{name}_"] = (body, i)
-    corners = [ControlledCorner(prefix, spec, *bodies[prefix]) for prefix, spec in controls]
+    own = {c.prefix: c.quarter_car for c in fc.CORNERS}
+    corners = [ControlledCorner(prefix, spec, *bodies[prefix], own[prefix])
+               for prefix, spec in controls]  # fmt: skip
     r = run(m, c, k, tyres, corners, params, road, speed_mps, time_s)
     q, v = r["q"], r["v"]
     body_points = np.array([bodies[f"{n}_"][0] for n in fc.CORNER_NAMES])  # (4, 7)

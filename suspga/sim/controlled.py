@@ -31,16 +31,17 @@ import numpy as np
 from suspga import control
 from suspga.control.compose import actuator_name
 from suspga.sim.rollout import FULLPHYSICS, BatchSimulator
+from suspga.vehicles.components.corner import Corner
 
 
 @dataclass(frozen=True)
 class _Corner:
-    """A controlled corner as the simulator drives it: its controller, the actuator's
-    index, the suspension joint's dof and qpos addresses and its sign (+1: the
-    coordinate is the extension), the bodies either side of it (the body's, the
-    wheel's), and its controller's period and delay in steps."""
+    """A controlled corner as the simulator drives it: the kind's corner, its
+    controller, the actuator's index, the suspension joint's dof and qpos addresses and
+    its sign (+1: the coordinate is the extension), the bodies either side of it (the
+    body's, the wheel's), and its controller's period and delay in steps."""
 
-    prefix: str
+    corner: Corner
     spec: control.ControlSpec
     actuator: int
     dof: int
@@ -51,6 +52,10 @@ class _Corner:
     joint: int
     every: int
     delay: int
+
+    @property
+    def prefix(self) -> str:
+        return self.corner.prefix
 
 
 class ControlledSimulator(BatchSimulator):
@@ -81,7 +86,7 @@ class ControlledSimulator(BatchSimulator):
             body, wheel = (child, parent) if corner.sign > 0 else (parent, child)
             self._corners.append(
                 _Corner(
-                    prefix, spec, model.actuator(actuator_name(prefix)).id,
+                    corner, spec, model.actuator(actuator_name(prefix)).id,
                     int(model.jnt_dofadr[joint]), int(model.jnt_qposadr[joint]),
                     corner.sign, body, wheel, joint,
                     max(1, round(1.0 / (spec.rate_hz * dt))), round(spec.delay_s / dt),
@@ -89,9 +94,20 @@ class ControlledSimulator(BatchSimulator):
             )  # fmt: skip
             name = actuator_name(prefix) + "_command"
             self._slices[name] = slice(model.nsensordata + j, model.nsensordata + j + 1)
-        # the road under the (quarter car's) wheel at each step, m (held over the extra step)
-        elevation = self.road.elevation_m
-        self._road_m = np.append(elevation, elevation[-1]) - elevation[0]
+        self._tyre_of = {t.actuator: t for t in self.kind.tyres}
+
+    def _road_under(self, c: _Corner, designs: Sequence[Mapping[str, float]]) -> np.ndarray:
+        """The road under a controlled corner's tyre at each step, m, for each design
+        (n, nstep + 1) (held over the extra step), from its height at the start: on a
+        rear axle the delayed road, on a two-track road the corner's path."""
+        tyre = self._tyre_of[c.corner.tyre]
+        rows = []
+        for d in designs:
+            behind = tyre.behind(d)
+            road = self.road if behind == 0 and tyre.track is None else self._road_at(
+                behind, tyre.track)  # fmt: skip
+            rows.append(np.append(road.elevation_m, road.elevation_m[-1]) - road.elevation_m[0])
+        return np.array(rows)
 
     def _step_unpacked(
         self,
@@ -107,7 +123,8 @@ class ControlledSimulator(BatchSimulator):
         """Designs whose controller cannot be built (no LQR gain)."""
         why: list[str | None] = [None] * len(designs)
         for c in self._corners:
-            for i, w in enumerate(control.law_values(c.spec.law, designs, c.prefix)[1]):
+            for i, w in enumerate(control.law_values(c.spec.law, designs, c.prefix,
+                                                     c.corner.quarter_car)[1]):  # fmt: skip
                 why[i] = why[i] or w
         return why
 
@@ -199,9 +216,10 @@ class ControlledSimulator(BatchSimulator):
         q0 = car_blocks(np.asarray(qpos), nq).copy()
         laws = []
         for c in self._corners:
-            values, why = control.law_values(c.spec.law, designs, c.prefix)
+            values, why = control.law_values(c.spec.law, designs, c.prefix, c.corner.quarter_car)
             lag = int(single.actuator_actadr[c.actuator])  # its force's state, or -1
             laws.append((values, np.array([w is not None for w in why]), lag))
+        roads = [self._road_under(c, designs) for c in self._corners]  # (ncar, nstep + 1)
         dt = single.opt.timestep
         nrecord = self.nrecord
         # the recorded run: states after each step, sensors before it (as mj_step)
@@ -237,7 +255,7 @@ class ControlledSimulator(BatchSimulator):
                         v_wheel=v_wheel,
                         a_body=a_body,
                         travel=c.sign * moved[:, c.qpos],
-                        tire_deflection=np.einsum("ij,ij->i", rows[1, j], moved) - self._road_m[k],
+                        tire_deflection=np.einsum("ij,ij->i", rows[1, j], moved) - roads[j][:, k],
                         actuator_force=per_car(act, cars * single.na + lag)
                         if lag >= 0
                         else current[j],

@@ -319,6 +319,9 @@ def _corner(name: str, index: int) -> Corner:
         index=index,
         sign=-1.0,
         preloaded=True,
+        kt=f"kt_{name[0]}",
+        ct=f"ct_{name[0]}",
+        mus=f"mus_{name[0]}",
     )
 
 

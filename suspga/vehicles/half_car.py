@@ -264,6 +264,9 @@ def _corner(axle: str, index: int) -> Corner:
         index=index,
         sign=-1.0,
         preloaded=True,
+        kt=f"kt_{suffix}",
+        ct=f"ct_{suffix}",
+        mus=f"mus_{suffix}",
     )
 
 

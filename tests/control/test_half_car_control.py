@@ -24,7 +24,19 @@ NUMBERS = {
     "groundhook": {"c_min": 300.0, "c_max": 6000.0, "c_ground": 3000.0},
     "hybrid": {"c_min": 300.0, "c_max": 6000.0, "c_sky": 4000.0, "c_ground": 3000.0, "alpha": 0.5},
     "skyhook_active": {"c_sky": 3000.0, "force_limit": 1500.0, "bandwidth_hz": 10.0},
-}
+    "lqr": {"weights": {"body_accel": 1.0, "travel": 1.0e4, "tire_load": 1.0e-6, "force": 1.0e-6},
+            "force_limit": 3000.0, "bandwidth_hz": 10.0},
+}  # fmt: skip
+UNSOLVABLE_LQR = {
+    "law": "lqr", "rate_hz": 500.0, "force_limit": 3000.0,
+    "weights": {"body_accel": 0.0, "travel": 1.0e4, "tire_load": 0.0, "force": 0.0},
+}  # fmt: skip
+UNSOLVABLE_LQR = {
+    "law": "lqr", "rate_hz": 500.0, "force_limit": 3000.0,
+    "weights": {"body_accel": 0.0, "travel": 1.0e4, "tire_load": 0.0, "force": 0.0},
+}  # fmt: skip
+GENE = {"c_sky": "c_sky", "weights": "weight_travel"}  # the front law's gene, by its numbers
+BOUNDS = {"c_sky": [1000, 6000], "c_max": [1000, 6000], "weight_travel": [1.0e3, 1.0e5]}
 
 
 def scenario(front: str, rear: str) -> dict:
@@ -33,13 +45,13 @@ def scenario(front: str, rear: str) -> dict:
     data["simulation"] = {"timestep": 0.0002, "integrator": "rk4"}
     data["vehicle"]["front_control"] = {"law": front, "rate_hz": 500.0, **NUMBERS[front]}
     data["vehicle"]["rear_control"] = {"law": rear, "rate_hz": 500.0, **NUMBERS[rear]}
-    gene = "front_c_sky" if "c_sky" in NUMBERS[front] else "front_c_max"
-    data["design"] = {"ks_f": [15000, 80000], "ks_r": [15000, 80000], gene: [1000, 6000]}
+    gene = next((g for k, g in GENE.items() if k in NUMBERS[front]), "c_max")
+    data["design"] = {"ks_f": [15000, 80000], "ks_r": [15000, 80000], f"front_{gene}": BOUNDS[gene]}
     return data
 
 
 @pytest.mark.parametrize(
-    ("front", "rear"), [("skyhook", "groundhook"), ("hybrid", "skyhook_active")]
+    ("front", "rear"), [("skyhook", "groundhook"), ("hybrid", "skyhook_active"), ("lqr", "lqr")]
 )
 def test_each_axle_law_matches_the_exact_reference_for_five_designs(front, rear):
     scen = suspga.load(scenario(front, rear))
@@ -69,14 +81,6 @@ def test_the_logged_axle_forces_follow_their_laws(tmp_path):
 
 
 BAD = {
-    "lqr on an axle": (
-        lambda d: d["vehicle"]["front_control"].update(
-            law="lqr",
-            weights={"body_accel": 1.0, "travel": 1e4, "tire_load": 1e-6, "force": 1e-6},
-            force_limit=3000.0,
-        ),
-        "front_control.law",
-    ),
     "a nonlinear damper on a controlled axle": (
         lambda d: d["vehicle"].update(front_damper=dict(BILINEAR_DAMPER)),
         "vehicle.front_damper",
@@ -88,6 +92,10 @@ BAD = {
     "c_min above c_max on the rear": (
         lambda d: d["vehicle"]["rear_control"].update(c_min=7000.0),
         "rear_control.c_min",
+    ),
+    "rear lqr weights without a solution": (
+        lambda d: d["vehicle"].update(rear_control=UNSOLVABLE_LQR),
+        "rear_control.weights",
     ),
     "the half car's axle keys on the full car": (
         lambda d: d["vehicle"].update(model="full_car"),

@@ -32,7 +32,7 @@ def scenario(law: str, timestep_s: float = 0.0002) -> dict:
 @pytest.mark.parametrize(
     ("law", "timestep_s"),
     [("on_off_skyhook", 0.0001), ("skyhook", 0.0002), ("groundhook", 0.0002),
-     ("hybrid", 0.0002), ("sh_add", 0.0002), ("skyhook_active", 0.0002)],
+     ("hybrid", 0.0002), ("sh_add", 0.0002), ("skyhook_active", 0.0002), ("lqr", 0.0002)],
 )  # fmt: skip
 def test_each_law_on_the_seat_car_matches_the_exact_reference_for_five_designs(law, timestep_s):
     scen = suspga.load(scenario(law, timestep_s))
@@ -59,14 +59,13 @@ def test_the_seat_car_logs_and_replays_its_controlled_damper(tmp_path):
 @pytest.mark.parametrize(
     ("change", "key"),
     [
-        (lambda c: c.update(law="lqr", force_limit=3000.0,
-                            weights={"body_accel": 1.0, "travel": 1e4, "tire_load": 1e-6,
-                                     "force": 1e-6}), "control.law"),
+        (lambda c: c["weights"].update(body_accel=0.0, tire_load=0.0, force=0.0),
+         "control.weights"),
         (lambda c: c.update(c_min=-5.0), "control.c_min"),
     ],
 )  # fmt: skip
 def test_bad_seat_car_control_is_one_line_and_exit_2(change, key, tmp_path):
-    data = scenario("skyhook")
+    data = scenario("lqr" if key == "control.weights" else "skyhook")
     change(data["vehicle"]["control"])
     path = tmp_path / "seat.yaml"
     path.write_text(yaml.safe_dump(data))

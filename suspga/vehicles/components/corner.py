@@ -10,6 +10,7 @@ from typing import Any
 
 import numpy as np
 
+from suspga.vehicles.base import GRAVITY_MPS2
 from suspga.vehicles.components.curves import DamperCurve
 
 
@@ -38,6 +39,8 @@ class Corner:
         preloaded: the kind preloads the spring so that the corner rests at joint
             coordinate 0 (its ``rest``); the builder then sets that preload for a
             progressive spring too.
+        kt, ct, mus: the parameters holding its tyre's stiffness (N/m) and damping
+            (N.s/m) and its unsprung mass (kg).
     """
 
     prefix: str
@@ -51,6 +54,18 @@ class Corner:
     index: int = 0
     sign: float = 1.0
     preloaded: bool = False
+    kt: str = "kt"
+    ct: str = "ct"
+    mus: str = "mus"
+
+    def quarter_car(self, p: Mapping[str, float]) -> dict[str, float]:
+        """The corner's own quarter car (a decentralised controller's model): its
+        spring ``ks`` and tyre ``kt``, ``ct``, its unsprung mass ``mus`` and as ``ms``
+        the sprung mass its spring carries at rest (its static load / g), kg."""
+        return {
+            "ks": p[self.ks], "kt": p[self.kt], "ct": p[self.ct],
+            "ms": self.static_load(p) / GRAVITY_MPS2, "mus": p[self.mus],
+        }  # fmt: skip
 
     def joint_curve(self, curve: DamperCurve) -> DamperCurve:
         """The damper curve in the joint's coordinate: the joint force is minus it at
