@@ -208,6 +208,11 @@ def build_parser() -> argparse.ArgumentParser:
     )  # fmt: skip
     kin.add_argument("--json", action="store_true", help="print one JSON object")
     kin.add_argument("--plot", type=Path, metavar="PNG", help="write the curves")
+    kin.add_argument(
+        "--log", type=Path, metavar="MCAP",
+        help="write the sweep as an MCAP log: the linkage in 3D at each travel and the "
+        "curves, for Foxglove (suspga layout --for LOG) and suspga report",
+    )  # fmt: skip
 
     hps = commands.add_parser(
         "hardpoints",

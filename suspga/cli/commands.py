@@ -10,9 +10,10 @@ import argparse
 import contextlib
 import json
 import os
+import sys
 import warnings
 from pathlib import Path
-from typing import IO
+from typing import IO, Any
 
 import numpy as np
 
@@ -23,6 +24,7 @@ from suspga.cli.signals import stop_status, supervised
 from suspga.config.scenario import Scenario
 from suspga.errors import InputError
 from suspga.log import layout as foxglove_layout
+from suspga.log import linkage as linkage_log
 from suspga.log import writer as runlog
 from suspga.log.reader import RunRecord, read_log
 from suspga.optim.problem import CachedObjective, DesignSpace
@@ -526,6 +528,8 @@ def _check_tradeoff(records: list) -> None:
 
 def cmd_report(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
     record = read_log(args.log)
+    if record.is_kinematics:
+        return _kinematics_report(args, record, out)
     if not record.generations:
         raise InputError("the log holds no complete generation", file=str(args.log))
     compared = [record]
@@ -535,18 +539,7 @@ def cmd_report(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
         compared.append(read_log(other))
     if args.against or record.kind.controls:
         _check_tradeoff(compared)
-    folder = args.out or args.log.with_name(args.log.stem + "-report")
-    if folder.exists() and not folder.is_dir():
-        raise InputError(f"{folder} exists and is not a folder", file="--out")
-    if not folder.exists():
-        _check_output(folder, "--out")  # its parent: there and writable
-        try:
-            folder.mkdir()
-        except OSError as exc:
-            raise InputError(
-                f"cannot make {folder} ({exc.strerror or exc})", file="--out"
-            ) from None
-    _check_output(folder / "x.png", "--out")
+    folder = _report_folder(args)
     written = []
     drawers = report.figures(record)
     if args.against or record.kind.controls:
@@ -582,6 +575,53 @@ def cmd_report(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
     return 0
 
 
+def _report_folder(args: argparse.Namespace) -> Path:
+    """The report's folder (``--out``, or beside the log), made if missing."""
+    folder = args.out or args.log.with_name(args.log.stem + "-report")
+    if folder.exists() and not folder.is_dir():
+        raise InputError(f"{folder} exists and is not a folder", file="--out")
+    if not folder.exists():
+        _check_output(folder, "--out")  # its parent: there and writable
+        try:
+            folder.mkdir()
+        except OSError as exc:
+            raise InputError(
+                f"cannot make {folder} ({exc.strerror or exc})", file="--out"
+            ) from None
+    _check_output(folder / "x.png", "--out")
+    return folder
+
+
+def _kinematics_report(args: argparse.Namespace, record: Any, out: IO[str]) -> int:
+    """``suspga report`` of a kinematics log: its K&C curves (kinematics.png)."""
+    if args.against:
+        raise InputError("a kinematics log has no trade-off to draw", file="--against")
+    if not record.kinematics:
+        raise InputError("the log holds no travel of its sweep", file=str(args.log))
+    k = linkage_log.sweep_of(record.kinematics, record.metadata)
+    folder = _report_folder(args)
+    figure = folder / "kinematics.png"
+    name = Path(record.metadata["file"]).name
+    report.kinematics_figure(k, f"{name} ({record.metadata['template']})", figure)
+    summary = {
+        "log": str(args.log), "file": record.metadata["file"],
+        "template": record.metadata["template"], "travels": len(record.kinematics),
+        **{key: getattr(k, key) for key in linkage_log.AT_DESIGN}, "figures": [str(figure)],
+    }  # fmt: skip
+
+    def table(out: IO[str]) -> None:
+        out.write(f"log       {args.log} (kinematics of {summary['file']}, "
+                  f"{summary['template']}, {summary['travels']} travels)\n")  # fmt: skip
+        out.write(
+            f"at design: camber gain {k.camber_gain_deg_per_m:.2f} deg/m, bump steer "
+            f"{k.bump_steer_deg_per_m:.2f} deg/m, motion ratio {k.motion_ratio_design:.4f}\n"
+        )
+        out.write(f"\nfigures\n  {figure}\n")
+
+    emit(out, summary, as_json=args.json, table=table)
+    return 0
+
+
 MAX_TRAVEL_M = 0.3  # a sweep further than this from design is no suspension's
 MAX_STEPS = 401
 
@@ -598,6 +638,8 @@ def cmd_kinematics(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
         raise InputError(f"must lie within 2 and {MAX_STEPS}", file="--steps")
     if args.plot is not None:
         _check_output(args.plot, "--plot")
+    if args.log is not None:
+        runlog.check_writable(args.log, "--log")
     corner = hardpoints.load(args.file)
     radius = corner.tyre_radius_m
     if args.tyre_radius is not None:
@@ -608,7 +650,11 @@ def cmd_kinematics(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
         raise InputError(str(exc), file=str(args.file)) from None
     if args.plot is not None:
         report.kinematics_figure(k, f"{args.file.name} ({corner.template})", args.plot)
+    if args.log is not None:
+        linkage_log.write(args.log, corner, k, args.file, sys.argv)
     payload = {"file": str(args.file), "template": corner.template, **k.as_json()}
+    if args.log is not None:
+        payload["log"] = str(args.log)
 
     def table(out: IO[str]) -> None:
         out.write(f"{args.file} ({corner.template}), chassis fixed\n")
@@ -747,10 +793,15 @@ def cmd_inspect(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
 
     def table(out: IO[str]) -> None:
         out.write(f"log        {args.log} ({'complete' if record.complete else 'cut short'})\n")
-        out.write(
-            f"scenario   {record.scenario_name} ({info['kind']}), seed {info['seed']}; "
-            f"log schema {info['schema_version']}\n"
-        )
+        if record.is_kinematics:
+            meta = record.metadata
+            out.write(f"sweep      kinematics of {meta['file']} ({meta['template']}), "
+                      f"{len(record.kinematics)} travels\n")  # fmt: skip
+        else:
+            out.write(
+                f"scenario   {record.scenario_name} ({info['kind']}), seed {info['seed']}; "
+                f"log schema {info['schema_version']}\n"
+            )
         out.write(f"time span  {info['time_span_s']:.3f} s\n")
         out.write(f"attached   {', '.join(info['attachments'])}\n\n")
         out.write(f"{'topic':<32} {'messages':>9}  schema\n")
@@ -780,12 +831,17 @@ def cmd_inspect(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
 def cmd_layout(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
     _check_output(args.out, "--out")
     kind, algorithm, genes, objectives = KINDS["quarter_car"], "ga", {}, []
-    if args.for_log is not None:
-        record = read_log(args.for_log)
-        kind, algorithm = record.kind, ("nsga2" if record.fronts else "ga")
-        genes = record.response_genes
-        objectives = record.fronts[-1]["objectives"] if record.fronts else []
-    layout = foxglove_layout.build_layout(kind, algorithm, genes, objectives)
+    record = None if args.for_log is None else read_log(args.for_log)
+    if record is not None and record.is_kinematics:
+        if not record.kinematics:
+            raise InputError("the log holds no travel of its sweep", file=str(args.for_log))
+        layout = foxglove_layout.kinematics_layout(record.kinematics[0], record.metadata)
+    else:
+        if record is not None:
+            kind, algorithm = record.kind, ("nsga2" if record.fronts else "ga")
+            genes = record.response_genes
+            objectives = record.fronts[-1]["objectives"] if record.fronts else []
+        layout = foxglove_layout.build_layout(kind, algorithm, genes, objectives)
     text = json.dumps(layout, indent=1) + "\n"
     tmp = args.out.with_name(f".{args.out.name}.tmp")
     tmp.write_text(text)

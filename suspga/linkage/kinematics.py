@@ -100,6 +100,8 @@ class Kinematics:
         wheel_rate_n_per_m: per travel, the spring's rate through the motion ratio,
             k MR^2 (N/m of wheel travel), when the file gives the spring (None else).
         wheel_rate_design_n_per_m: the same at the design position.
+        points_m: every hardpoint over the sweep, name -> (n, 3) m (the 3D replay).
+        spin_axis: the wheel's outward spin axis over the sweep, (n, 3).
     """
 
     travel_m: np.ndarray
@@ -120,6 +122,8 @@ class Kinematics:
     roll_centre_height_design_m: float | None = None
     wheel_rate_n_per_m: np.ndarray | None = None
     wheel_rate_design_n_per_m: float | None = None
+    points_m: dict[str, np.ndarray] | None = None
+    spin_axis: np.ndarray | None = None
 
     def as_json(self) -> dict:
         """The sweep as the ``suspga kinematics --json`` object."""
@@ -233,6 +237,8 @@ def sweep(
         camber_gain_deg_per_m=(up.camber_deg - down.camber_deg) / span,
         bump_steer_deg_per_m=(up.toe_deg - down.toe_deg) / span,
         motion_ratio_design=(down.spring_length_m - up.spring_length_m) / span,
+        points_m={name: np.array([p.points[name] for p in rows]) for name in h.points},
+        spin_axis=np.array([p.axes[1] for p in rows]),
     )
     grounded = kinematics.with_ground(
         tyre_radius_m, h.side, [p.axes for p in rows], (down.axes, up.axes)

@@ -195,8 +195,9 @@ def _double_wishbone(spec: mujoco.MjSpec, h: Hardpoints, chassis, rig: bool, dam
 class MujocoPose:
     """The settled corner: travel (m, + up), camber, toe, caster and kingpin
     inclination (deg, ``linkage.kinematics.angles_of``), spring length (m), the largest
-    loop-closure gap (m), the speed left (m/s or rad/s), and the wheel centre, outward
-    spin axis and two kingpin-axis points (3,) each (``kinematics.at_ground``)."""
+    loop-closure gap (m), the speed left (m/s or rad/s), the wheel centre, outward
+    spin axis and two kingpin-axis points (3,) each (``kinematics.at_ground``), and
+    every hardpoint where the pose carries it (name -> (3,), m: :func:`pose_points`)."""
 
     travel_m: float
     camber_deg: float
@@ -207,6 +208,7 @@ class MujocoPose:
     closure_m: float
     speed: float
     axes: tuple[np.ndarray, ...] = ()
+    points: dict[str, np.ndarray] | None = None
 
 
 def settle(
@@ -255,7 +257,34 @@ def settle(
         closure_m=closure(data, h),
         speed=float(np.max(np.abs(data.qvel))),
         axes=(centre.copy(), spin, low.copy(), np.array(high, dtype=float)),
+        points=pose_points(data, h),
     )
+
+
+# the hardpoints a moving body carries -> (the body, the hardpoint at its origin); the
+# others are the chassis's
+CARRIED = {
+    "lower_arm_upright": ("upright", "lower_arm_upright"),
+    "upper_arm_upright": ("upright", "lower_arm_upright"),
+    "tierod_upright": ("upright", "lower_arm_upright"),
+    "strut_upright": ("upright", "lower_arm_upright"),
+    "wheel_centre": ("upright", "lower_arm_upright"),
+    "spring_arm": ("lower_arm", "lower_arm_front"),
+}
+
+
+def pose_points(data: mujoco.MjData, h: Hardpoints) -> dict[str, np.ndarray]:
+    """Every hardpoint of a pose, where its body carries it now (name -> (3,), m, the
+    suspension's frame): the chassis's where the file puts them, the arms' and the
+    upright's moved with their bodies (the upright's own, not the closing links')."""
+    out = {}
+    for name, point in h.points.items():
+        if name in CARRIED:
+            body, origin = CARRIED[name]
+            out[name] = _point(data, h, body, name, origin)
+        else:
+            out[name] = np.array(point, dtype=float)
+    return out
 
 
 def closure(data: mujoco.MjData, h: Hardpoints) -> float:

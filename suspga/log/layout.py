@@ -11,6 +11,7 @@ Import it once in Foxglove (Layouts > Import from file), then open the log.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from pathlib import Path
 
 from suspga.log import scene
 from suspga.vehicles.base import Kind
@@ -298,5 +299,61 @@ def build_layout(
             },
             "second": "Tab!responses",
             "splitPercentage": 40,
+        },
+    }
+
+
+# a kinematics log's plots: (title, [(field, label)]), the ground ones where it has them
+KINEMATICS_PLOTS = (
+    ("camber and toe against travel, deg (camber + top out, toe + in)",
+     [("camber_deg", "camber"), ("toe_deg", "toe")]),
+    ("caster and kingpin inclination against travel, deg",
+     [("caster_deg", "caster"), ("kingpin_deg", "kingpin")]),
+    ("motion ratio against travel (spring per wheel travel)", [("motion_ratio", "motion ratio")]),
+    ("roll centre height, scrub radius, trail against travel, m",
+     [("roll_centre_height_m", "roll centre"), ("scrub_radius_m", "scrub radius"),
+      ("trail_m", "trail")]),
+)  # fmt: skip
+
+
+def kinematics_layout(row: Mapping[str, object], metadata: Mapping[str, str]) -> dict:
+    """The Foxglove layout for a kinematics log (:mod:`suspga.log.linkage`): the linkage
+    in 3D (the corner seen from the front, slightly above) beside its K&C curves
+    against travel, each curve whole (x: the travel field), the replay's travel where
+    Play has it. ``row``: one of its ``/suspga/kinematics`` messages (which fields it
+    has); ``metadata``: its ``suspga`` metadata."""
+    from suspga.log.linkage import TOPIC
+
+    plots = {}
+    for n, (title, series) in enumerate(KINEMATICS_PLOTS):
+        present = [(f"{TOPIC}.{key}", label) for key, label in series if row.get(key) is not None]
+        if present:
+            plots[f"Plot!kinematics{n}"] = _plot(title, present, f"{TOPIC}.travel_m",
+                                                 points=False, legend="top")  # fmt: skip
+    side = float(metadata.get("side", "1"))
+    view = {
+        "foxglovePanelTitle": f"{Path(metadata.get('file', '')).name} "
+        f"({metadata.get('template', '')}): the corner over its travel",
+        "followMode": "follow-none",
+        "scene": {"enableStats": False, "transforms": {"showLabel": False, "lineWidth": 0}},
+        "cameraState": {
+            "distance": 2.2, "perspective": True, "phi": 70, "thetaOffset": 180 if side > 0 else 0,
+            "targetOffset": [0.0, 0.55 * side, 0.1],
+        },
+        "transforms": {},
+        "topics": {scene.STATIC: {"visible": True}, scene.MOVING: {"visible": True}},
+        "layers": {"grid": {"visible": True, "layerId": "foxglove.Grid", "frameId": "world",
+                            "size": 4, "divisions": 40}},
+    }  # fmt: skip
+    return {
+        "configById": {"3D!linkage": view, **plots},
+        "globalVariables": {},
+        "userNodes": {},
+        "playbackConfig": {"speed": 0.5},
+        "layout": {
+            "direction": "row",
+            "first": "3D!linkage",
+            "second": _stack(list(plots)),
+            "splitPercentage": 50,
         },
     }

@@ -46,6 +46,8 @@ class RunRecord:
         schemas: topic -> schema name.
         time_span_ns: (first, last) message log times.
         complete: True if the file ended with its footer (not cut short).
+        kinematics: a kinematics log's ``/suspga/kinematics`` messages, per travel in
+            order (:mod:`suspga.log.linkage`).
     """
 
     path: Path
@@ -61,6 +63,7 @@ class RunRecord:
     schemas: dict[str, str] = field(default_factory=dict)
     time_span_ns: tuple[int, int] = (0, 0)
     complete: bool = False
+    kinematics: list[dict] = field(default_factory=list)
     response_genes: dict[str, dict[str, float]] = field(default_factory=dict)
 
     @property
@@ -88,6 +91,11 @@ class RunRecord:
             wanted = []
         on_front = [i for i in finite if i["genes"] in wanted]
         return min(on_front, key=lambda i: i["objective"]) if on_front else None
+
+    @property
+    def is_kinematics(self) -> bool:
+        """A kinematics sweep's log (``suspga kinematics --log``), not a run's."""
+        return self.metadata.get("log") == "kinematics"
 
     @property
     def is_pareto(self) -> bool:
@@ -202,7 +210,9 @@ def read_log(path: Path) -> RunRecord:
 
 
 def _take(record: RunRecord, samples: dict, topic: str, payload: dict) -> None:
-    if topic == "/suspga/generation":
+    if topic == "/suspga/kinematics":
+        record.kinematics.append(payload)
+    elif topic == "/suspga/generation":
         record.generations.append(payload)
     elif topic == "/suspga/individual":
         # version 3 leaves out a failed design's objective and a success's failure
