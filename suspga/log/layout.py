@@ -316,6 +316,9 @@ KINEMATICS_PLOTS = (
 )  # fmt: skip
 
 
+KINEMATICS_LEGEND_PX = 300
+
+
 def kinematics_layout(row: Mapping[str, object], metadata: Mapping[str, str]) -> dict:
     """The Foxglove layout for a kinematics log (:mod:`suspga.log.linkage`): the linkage
     in 3D (the corner seen from the front, slightly above) beside its K&C curves
@@ -328,8 +331,10 @@ def kinematics_layout(row: Mapping[str, object], metadata: Mapping[str, str]) ->
     for n, (title, series) in enumerate(KINEMATICS_PLOTS):
         present = [(f"{TOPIC}.{key}", label) for key, label in series if row.get(key) is not None]
         if present:
-            plots[f"Plot!kinematics{n}"] = _plot(title, present, f"{TOPIC}.travel_m",
-                                                 points=False, legend="top")  # fmt: skip
+            plot = _plot(title, present, f"{TOPIC}.travel_m")
+            # room in the legend for a value's digits beside its short label
+            plot["sidebarDimension"] = max(plot["sidebarDimension"], KINEMATICS_LEGEND_PX)
+            plots[f"Plot!kinematics{n}"] = plot
     side = float(metadata.get("side", "1"))
     view = {
         "foxglovePanelTitle": f"{Path(metadata.get('file', '')).name} "
@@ -337,8 +342,9 @@ def kinematics_layout(row: Mapping[str, object], metadata: Mapping[str, str]) ->
         "followMode": "follow-none",
         "scene": {"enableStats": False, "transforms": {"showLabel": False, "lineWidth": 0}},
         "cameraState": {
-            "distance": 2.2, "perspective": True, "phi": 70, "thetaOffset": 180 if side > 0 else 0,
-            "targetOffset": [0.0, 0.55 * side, 0.1],
+            # the front view (the K&C rig's), a little above the wheel centre's height
+            "distance": 2.0, "perspective": True, "phi": 80, "thetaOffset": -90,
+            "targetOffset": [0.0, 0.6 * side, 0.1],
         },
         "transforms": {},
         "topics": {scene.STATIC: {"visible": True}, scene.MOVING: {"visible": True}},

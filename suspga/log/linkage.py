@@ -175,7 +175,7 @@ def _frame(h: Hardpoints, k: Kinematics, i: int, stamp: fm.Timestamp) -> fm.Scen
             bottom_scale=1.0, top_scale=1.0, color=_colour((0.1, 0.1, 0.1), 0.3),
         )],
         texts=[fm.TextPrimitive(
-            pose=fm.Pose(position=_vector(centre + np.array([0.0, 0.0, radius + 0.15])),
+            pose=fm.Pose(position=_vector(centre + np.array([0.0, -0.35 * h.side, radius + 0.15])),
                          orientation=scene._IDENTITY),
             billboard=True, font_size=16.0, scale_invariant=True, color=_colour((0, 0, 0)),
             text=(f"travel {k.travel_m[i] * 1e3:+.0f} mm   camber {k.camber_deg[i]:+.2f} deg"
