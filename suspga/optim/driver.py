@@ -111,6 +111,7 @@ def default_stop(mode: str, genes: int) -> StopRules:
 POLISH_STEP, POLISH_MIN_STEP = 0.02, 0.001  # of each gene's range (GAParams.polish)
 POLISH_DIAGONALS = True  # the polish also steps across gene pairs (compass_search)
 EDGE_MIN_STEP = 1e-4  # the edge search's last trust radius, of each gene's range
+EDGE_WIDE = 0.2  # the edge search's wide trust radius, of each gene's range
 # a run the user or a budget cut short ends where it stopped, unpolished
 POLISHED_STOPS = ("stalled", "converged", "model_converged", "max_generations")
 
@@ -270,10 +271,12 @@ def _polish(
     step: float,
     rounds: int | None = None,
     max_simulations: int | None = None,
+    until: Callable[[np.ndarray], bool] | None = None,
 ) -> tuple[np.ndarray, float]:
     """The GA's polish from (x (d,), f): a compass search from ``step`` down to
     POLISH_MIN_STEP of each gene's range, in batches of the run's width, at most
-    ``rounds`` rounds (None: to its end) and ``max_simulations`` new designs."""
+    ``rounds`` rounds (None: to its end) and ``max_simulations`` new designs, ended
+    early by a move onto a design for which ``until`` holds."""
     return compass_search(
         problem,
         x,
@@ -284,46 +287,51 @@ def _polish(
         diagonals=POLISH_DIAGONALS,
         rounds=rounds,
         max_simulations=max_simulations,
+        until=until,
     )
 
 
 def _final_polish(
     problem: CachedObjective, batch: int, x: np.ndarray, f: float, step: float, budget: int
 ) -> tuple[np.ndarray, float]:
-    """The polish after the stop, at most ``budget`` new simulations: on a constraint's
-    edge (``polish.on_edge``) the edge search first, which follows the edge where the
-    compass's axes and diagonals leave it, and the compass from its end at its finest
-    step only (the edge search has converged there); else the compass from ``step``,
-    then the edge search if that ends on an edge (the compass walks onto an edge and
-    stalls where it curves)."""
+    """The polish after the stop, at most ``budget`` new simulations. Off every
+    constraint's edge (``polish.on_edge``), the compass from ``step``, handing over to
+    the edge search as soon as it reaches an edge (the compass's axes and diagonals
+    leave an edge where it curves, and the penalty's cliff refuses them). On an edge,
+    the edge search, which follows it, then the compass at its finest step from its end
+    (the edge search again if that moves along the edge); then, since an edge can hold
+    other local minima, the edge search from the run's best designs elsewhere
+    (``polish.other_starts``), each an equal share of a budget of their own as large as
+    the polish's, the best answer kept."""
     first = problem.simulations
 
     def left() -> int:
         return budget - (problem.simulations - first)
 
-    searched = on_edge(problem, x)
-    if searched:
-        x, f = edge_search(problem, x, f, step=POLISH_STEP, min_step=EDGE_MIN_STEP,
-                           max_simulations=left())  # fmt: skip
-        step = POLISH_MIN_STEP
-    x_compass, f_compass = _polish(problem, batch, x, f, step=step, max_simulations=left())
-    moved = f_compass < f
-    x, f = x_compass, f_compass
-    if (moved or not searched) and on_edge(problem, x):
-        x, f = edge_search(problem, x, f, step=POLISH_STEP, min_step=EDGE_MIN_STEP,
-                           max_simulations=left())  # fmt: skip
+    def edge(x: np.ndarray, f: float, spare: int) -> tuple[np.ndarray, float]:
+        return edge_search(problem, x, f, step=POLISH_STEP, min_step=EDGE_MIN_STEP,
+                           max_simulations=spare, wide=EDGE_WIDE)  # fmt: skip
+
+    if not on_edge(problem, x):
+        x, f = _polish(problem, batch, x, f, step=step, max_simulations=left(),
+                       until=lambda x: on_edge(problem, x))  # fmt: skip
+        if not on_edge(problem, x):
+            return x, f
+    x, f = edge(x, f, left())
+    x_compass, f_compass = _polish(problem, batch, x, f, step=POLISH_MIN_STEP,
+                                   max_simulations=left())  # fmt: skip
+    if f_compass < f:
+        x, f = x_compass, f_compass
+        if on_edge(problem, x):
+            x, f = edge(x, f, left())
     if on_edge(problem, x):
-        # an edge can hold other local minima: the edge search again from the run's
-        # best designs elsewhere (polish.other_starts), the best answer kept, within
-        # a budget of their own as large as the polish's
         second = problem.simulations
-        for start in other_starts(problem, x):
-            spare = budget - (problem.simulations - second)
+        starts = other_starts(problem, x)
+        for i, start in enumerate(starts):
+            spare = (budget - (problem.simulations - second)) // (len(starts) - i)
             if spare <= 0:
                 break
-            x_edge, f_edge = edge_search(problem, start, float(problem(start[None])[0]),
-                                         step=POLISH_STEP, min_step=EDGE_MIN_STEP,
-                                         max_simulations=spare)  # fmt: skip
+            x_edge, f_edge = edge(start, float(problem(start[None])[0]), spare)
             if f_edge < f:
                 x, f = x_edge, f_edge
     return x, f

@@ -4,6 +4,8 @@ to check a stall; the landscape's ground truth refines its L-BFGS-B results with
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
 from suspga.optim.problem import CachedObjective
@@ -20,6 +22,7 @@ def compass_search(
     diagonals: bool = False,
     rounds: int | None = None,
     max_simulations: int | None = None,
+    until: Callable[[np.ndarray], bool] | None = None,
 ) -> tuple[np.ndarray, float]:
     """A bound-aware compass (pattern) search in normalised coordinates: from the
     point, try each gene up and down by ``step`` of its range (clipped onto the
@@ -49,7 +52,9 @@ def compass_search(
     ``min_step``); a width for which :func:`compass_certifies` holds needs one round
     to show that nothing near the point is better. ``max_simulations``: the search
     stops before a round whose new designs would take it past this many simulations
-    (None: no limit).
+    (None: no limit). ``until``: the search stops after a move to a design (d,) for
+    which it holds (the final polish hands a design that reaches a constraint's edge
+    to the edge search).
 
     Returns:
         (the best genes, their objective): the very array evaluated, or a copy of
@@ -83,6 +88,8 @@ def compass_search(
             if directions is across:
                 h = min(2.0 * h, step)
             directions = axes
+            if until is not None and until(x):
+                break
         elif across is not None and directions is axes:
             directions = across  # the same steps across two genes, then halve
         else:
@@ -155,13 +162,17 @@ def edge_search(
     min_step: float,
     max_simulations: int,
     rtol: float = 1e-5,
+    wide: float | None = None,
 ) -> tuple[np.ndarray, float]:
     """A constrained local search from a design on a constraint's edge: COBYLA
     (``scipy.optimize.minimize``, linear models of the objective before its penalty
     and of each bound's relative violation, ``CachedObjective.parts``) in normalised
     coordinates, from a trust radius of ``step`` down to ``min_step`` of each gene's
     range, one design per call, at most ``max_simulations`` new ones; run again from
-    where it ended while that improves the best by more than ``rtol`` of it. A compass
+    where it ended while that improves the best by more than ``rtol`` of it, then (with
+    ``wide``) once from a trust radius of ``wide``, and on from its end if that
+    improves: on an edge that ripples (a sampled controller's decisions), a small
+    radius's linear models fit one ripple and stop in it. A compass
     search on the penalised objective stalls where the edge curves (every step along
     an axis or a diagonal leaves it, and the penalty's cliff refuses it); COBYLA's
     models of the bounds follow it. COBYLA may end a hair outside a bound, so the
@@ -201,17 +212,22 @@ def edge_search(
     def slack(u: np.ndarray) -> np.ndarray:
         return -parts_at(u)[1]
 
+    def cobyla(radius: float) -> bool:
+        """One COBYLA run from the best, at a first trust radius: whether it gained."""
+        f_before = best[1]
+        minimize(
+            value, space.normalise(best[0]), method="COBYLA",
+            constraints=[{"type": "ineq", "fun": slack}],
+            bounds=[(0.0, 1.0)] * space.dim,
+            options={"rhobeg": radius, "tol": min_step, "maxiter": 100 * space.dim},
+        )  # fmt: skip
+        return best[1] < f_before - rtol * abs(f_before)
+
     try:
-        while True:  # COBYLA again from its end while that gains (a curved valley)
-            f_before = best[1]
-            minimize(
-                value, space.normalise(best[0]), method="COBYLA",
-                constraints=[{"type": "ineq", "fun": slack}],
-                bounds=[(0.0, 1.0)] * space.dim,
-                options={"rhobeg": step, "tol": min_step, "maxiter": 100 * space.dim},
-            )  # fmt: skip
-            if not best[1] < f_before - rtol * abs(f_before):
-                break
+        # again from its end while that gains (a curved valley); then once at a wide
+        # radius, whose models span a rough edge's ripples, and on if that gains
+        while cobyla(step) or (wide is not None and cobyla(wide)):
+            pass
     except Spent:
         pass
     return best[0], best[1]
