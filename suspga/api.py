@@ -354,11 +354,7 @@ def _new_log(log: str | Path | None) -> Path | None:
         return None
     from suspga.log import writer
 
-    path = Path(log)
-    if path.exists():
-        raise InputError(f"{path} exists; choose another log", file="--log")
-    writer.check_writable(path)
-    return path
+    return writer.check_new(Path(log))
 
 
 def _ga_settings(

@@ -639,7 +639,7 @@ def cmd_kinematics(args: argparse.Namespace, out: IO[str], err: IO[str]) -> int:
     if args.plot is not None:
         _check_output(args.plot, "--plot")
     if args.log is not None:
-        runlog.check_writable(args.log, "--log")
+        runlog.check_new(args.log)
     corner = hardpoints.load(args.file)
     radius = corner.tyre_radius_m
     if args.tyre_radius is not None:

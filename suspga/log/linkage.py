@@ -188,7 +188,8 @@ def _frame(h: Hardpoints, k: Kinematics, i: int, stamp: fm.Timestamp) -> fm.Scen
 def _coil(top: np.ndarray, bottom: np.ndarray, turns: int = 8, radius: float = 0.04):
     """A helix of ``turns`` between two points (3,), m."""
     axis = bottom - top
-    u = np.cross(axis, [1.0, 0.0, 0.0])
+    helper = np.eye(3)[int(np.argmin(np.abs(axis)))]  # the axis least along the spring
+    u = np.cross(axis, helper)
     u = u / np.linalg.norm(u)
     v = np.cross(axis / np.linalg.norm(axis), u)
     s = np.linspace(0.0, 1.0, 24 * turns + 1)

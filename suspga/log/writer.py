@@ -97,6 +97,15 @@ def check_writable(path: Path, flag: str = "--log") -> None:
         raise InputError(f"less than 16 MB free in {folder}", file=flag)
 
 
+def check_new(path: Path, flag: str = "--log") -> Path:
+    """A log path that does not exist yet (a log is never overwritten) and
+    :func:`check_writable`; the path."""
+    if path.exists():
+        raise InputError(f"{path} exists; choose another log", file=flag)
+    check_writable(path, flag)
+    return path
+
+
 class LogWriteError(InputError):
     """The log could not be written (a full disk, a lost device)."""
 

@@ -110,3 +110,12 @@ def test_a_log_it_cannot_write_is_one_line_and_exit_2(tmp_path):
     assert status == 2 and not out
     assert err.startswith("suspga: error: ") and err.count("\n") == 1 and "--log" in err, err
     assert list(tmp_path.iterdir()) == []
+
+
+def test_an_existing_log_is_never_overwritten(tmp_path):
+    log = tmp_path / "k.mcap"
+    log.write_bytes(b"a user's file")
+    status, out, err = run_cli(["kinematics", str(FILES["macpherson"]), "--log", str(log)])
+    assert status == 2 and not out and "exists" in err and err.count("\n") == 1, err
+    assert log.read_bytes() == b"a user's file"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["k.mcap"]
