@@ -325,7 +325,7 @@ def kinematics_layout(row: Mapping[str, object], metadata: Mapping[str, str]) ->
     against travel, each curve whole (x: the travel field), the replay's travel where
     Play has it. ``row``: one of its ``/suspga/kinematics`` messages (which fields it
     has); ``metadata``: its ``suspga`` metadata."""
-    from suspga.log.linkage import TOPIC
+    from suspga.log.linkage import CHASSIS_FRAME, TOPIC
 
     plots = {}
     for n, (title, series) in enumerate(KINEMATICS_PLOTS):
@@ -340,6 +340,7 @@ def kinematics_layout(row: Mapping[str, object], metadata: Mapping[str, str]) ->
         "foxglovePanelTitle": f"{Path(metadata.get('file', '')).name} "
         f"({metadata.get('template', '')}): the corner over its travel",
         "followMode": "follow-none",
+        "followTf": CHASSIS_FRAME,
         "scene": {"enableStats": False, "transforms": {"showLabel": False, "lineWidth": 0}},
         "cameraState": {
             # the front view (the K&C rig's), a little above the wheel centre's height

@@ -13,7 +13,8 @@ the highest, so that the viewer's Play runs the wheel up through its travel:
 - ``/scene/static``: the chassis's pivots (spheres); ``/scene``: per travel, the lower
   and upper arms (or the strut), the upright, the tie rod, the spring as a coil and the
   wheel (a translucent cylinder on its spin axis), with a label of travel, camber and
-  toe. Everything is in the suspension's frame (``world``: x forward, y left, z up).
+  toe. Everything is in the suspension's frame (``world``: x forward, y left, z up);
+- ``/tf``: one ``chassis`` frame, fixed at the world's origin (the 3D panel's frame).
 """
 
 from __future__ import annotations
@@ -47,6 +48,7 @@ PER_TRAVEL = (
 )  # fmt: skip
 AT_DESIGN = ("camber_gain_deg_per_m", "bump_steer_deg_per_m", "motion_ratio_design")
 WHEEL_WIDTH_M = 0.25
+CHASSIS_FRAME = "chassis"  # fixed at the world's origin (the suspension's frame)
 # link -> its hardpoints in drawing order, per template
 LINKS = {
     "double_wishbone": {
@@ -123,6 +125,10 @@ def write(path: Path, h: Hardpoints, k: Kinematics, source: Path, argv: Sequence
     moving = channels.SceneUpdateChannel(scene.MOVING, context=context)
     static = channels.SceneUpdateChannel(scene.STATIC, context=context)
     static.log(_pivots(h, scene._stamp(start)), log_time=start)
+    # the chassis frame, fixed in the world: the 3D panel's frame to look from
+    frames = channels.FrameTransformsChannel(scene.TF, context=context)
+    chassis = scene._transform(CHASSIS_FRAME, 0.0, 0.0, 0.0, scene._stamp(start))
+    frames.log(fm.FrameTransforms(transforms=[chassis]), log_time=start)
     per_travel = k.as_json()
     for i in range(len(k.travel_m)):
         t = start + round(i * FRAME_S * scene.NS)

@@ -54,7 +54,7 @@ def test_the_log_holds_the_sweep_and_draws_a_rigid_linkage_where_it_moved(templa
     got, log = sweep_log(template, tmp_path, "--tyre-radius", "0.45")
     record = read_log(log)
     assert record.complete and record.is_kinematics
-    assert record.counts == {TOPIC: STEPS, "/scene": STEPS, "/scene/static": 1}
+    assert record.counts == {TOPIC: STEPS, "/scene": STEPS, "/scene/static": 1, "/tf": 1}
     for key in ("travel_m", "camber_deg", "toe_deg", "motion_ratio", "roll_centre_height_m"):
         assert [row[key] for row in record.kinematics] == got[key], key
     assert record.kinematics[0]["bump_steer_deg_per_m"] == got["bump_steer_deg_per_m"]
