@@ -41,11 +41,12 @@ from suspga.log.schema import METADATA, SCHEMA_VERSION
 TOPIC = "/suspga/kinematics"
 FRAME_S = 0.1  # s between the sweep's travels in the log
 LOG_KIND = "kinematics"  # the metadata's ``log`` value
-PER_TRAVEL = (
+# the per-travel keys every sweep has, then those with a tyre radius or a spring
+SWEPT = (
     "travel_m", "camber_deg", "toe_deg", "caster_deg", "kingpin_deg", "spring_length_m",
-    "motion_ratio", "closure_error_m", "roll_centre_height_m", "scrub_radius_m", "trail_m",
-    "wheel_rate_n_per_m",
+    "motion_ratio", "closure_error_m",
 )  # fmt: skip
+PER_TRAVEL = (*SWEPT, "roll_centre_height_m", "scrub_radius_m", "trail_m", "wheel_rate_n_per_m")
 AT_DESIGN = ("camber_gain_deg_per_m", "bump_steer_deg_per_m", "motion_ratio_design")
 WHEEL_WIDTH_M = 0.25
 CHASSIS_FRAME = "chassis"  # fixed at the world's origin (the suspension's frame)
@@ -242,7 +243,7 @@ def sweep_of(rows: Sequence[dict], metadata: dict[str, str]) -> Kinematics:
     design = json.loads(metadata["at_design"])
     radius = metadata.get("tyre_radius_m") or None
     return Kinematics(
-        **{key: column(key) for key in PER_TRAVEL[:8]},
+        **{key: column(key) for key in SWEPT},
         **design,
         tyre_radius_m=None if radius is None else float(radius),
         roll_centre_height_m=column("roll_centre_height_m"),

@@ -96,18 +96,21 @@ class ControlledSimulator(BatchSimulator):
             self._slices[name] = slice(model.nsensordata + j, model.nsensordata + j + 1)
         self._tyre_of = {t.actuator: t for t in self.kind.tyres}
 
-    def _road_under(self, c: _Corner, designs: Sequence[Mapping[str, float]]) -> np.ndarray:
-        """The road under a controlled corner's tyre at each step, m, for each design
-        (n, nstep + 1) (held over the extra step), from its height at the start: on a
-        rear axle the delayed road, on a two-track road the corner's path."""
+    def _road_under(
+        self, c: _Corner, designs: Sequence[Mapping[str, float]]
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The roads under a controlled corner's tyre at each step, m (held over the
+        extra step), from their height at the start: on a rear axle the delayed road
+        (its delay a design's wheelbase), on a two-track road the corner's path. Each
+        distinct road once: (roads (r, nstep + 1), each design's row (n,))."""
         tyre = self._tyre_of[c.corner.tyre]
+        keys = [(tyre.behind(d), tyre.track) for d in designs]
+        distinct = list(dict.fromkeys(keys))
         rows = []
-        for d in designs:
-            behind = tyre.behind(d)
-            road = self.road if behind == 0 and tyre.track is None else self._road_at(
-                behind, tyre.track)  # fmt: skip
+        for behind, track in distinct:
+            road = self.road if behind == 0 and track is None else self._road_at(behind, track)
             rows.append(np.append(road.elevation_m, road.elevation_m[-1]) - road.elevation_m[0])
-        return np.array(rows)
+        return np.array(rows), np.array([distinct.index(k) for k in keys])
 
     def _step_unpacked(
         self,
@@ -219,7 +222,7 @@ class ControlledSimulator(BatchSimulator):
             values, why = control.law_values(c.spec.law, designs, c.prefix, c.corner.quarter_car)
             lag = int(single.actuator_actadr[c.actuator])  # its force's state, or -1
             laws.append((values, np.array([w is not None for w in why]), lag))
-        roads = [self._road_under(c, designs) for c in self._corners]  # (ncar, nstep + 1)
+        roads = [self._road_under(c, designs) for c in self._corners]
         dt = single.opt.timestep
         nrecord = self.nrecord
         # the recorded run: states after each step, sensors before it (as mj_step)
@@ -255,7 +258,8 @@ class ControlledSimulator(BatchSimulator):
                         v_wheel=v_wheel,
                         a_body=a_body,
                         travel=c.sign * moved[:, c.qpos],
-                        tire_deflection=np.einsum("ij,ij->i", rows[1, j], moved) - roads[j][:, k],
+                        tire_deflection=np.einsum("ij,ij->i", rows[1, j], moved)
+                        - roads[j][0][roads[j][1], k],
                         actuator_force=per_car(act, cars * single.na + lag)
                         if lag >= 0
                         else current[j],
