@@ -21,12 +21,13 @@ SHIPPED = sorted((ROOT / "scenarios").glob("*.yaml"))
 
 
 def _absolute_paths(data: object, folder: Path) -> object:
-    """The mapping with every relative ``path`` made absolute against ``folder``."""
+    """The mapping with every relative ``path`` (and a linkage's ``hardpoints``) made
+    absolute against ``folder``."""
     if isinstance(data, dict):
         return {
             k: (
                 str(folder / v)
-                if k == "path" and isinstance(v, str)
+                if k in ("path", "hardpoints") and isinstance(v, str)
                 else _absolute_paths(v, folder)
             )
             for k, v in data.items()

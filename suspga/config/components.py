@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from suspga.config.designs import PHYSICAL_LIMITS
+from suspga.config.paths import scenario_path
 from suspga.config.yaml_reader import Reader
 from suspga.errors import InputError
 from suspga.vehicles.components import (
@@ -103,7 +104,7 @@ def _corner(veh: Reader, prefix: str, base_dir: Path) -> tuple[CornerSpec, dict[
         if damper != "linear" and r.has("motion_ratio"):
             values["motion_ratio"] = r.number("motion_ratio", positive=True)
         if damper == "table":
-            path = _path(r, "path", base_dir)
+            path = scenario_path(r, "path", base_dir)
             source = str(path)
             curve = read_damper_table(path, file=r.file, key=r.sub("path"))
             table = (tuple(curve.velocity_mps.tolist()), tuple(curve.force_n.tolist()))
@@ -117,7 +118,7 @@ def _corner(veh: Reader, prefix: str, base_dir: Path) -> tuple[CornerSpec, dict[
                     raise r.error(key, "only for kind: progressive")
                 values["spring_" + key] = r.number(key, minimum=0.0)
         if spring == "table":
-            path = _path(r, "path", base_dir)
+            path = scenario_path(r, "path", base_dir)
             x, f = read_stop_table(path, file=r.file, key=r.sub("path"), what="spring table")
             if np.any(np.diff(f) <= 0):
                 raise InputError(
@@ -144,7 +145,7 @@ def _corner(veh: Reader, prefix: str, base_dir: Path) -> tuple[CornerSpec, dict[
             if r.has("table"):
                 if r.has("stiffness"):
                     raise r.error("table", "give a stiffness or a table, not both")
-                path = _path(r, "table", base_dir)
+                path = scenario_path(r, "table", base_dir)
                 x, f = read_stop_table(path, file=r.file, key=r.sub("table"))
                 tables[stop] = (tuple(x.tolist()), tuple(f.tolist()))
             elif r.has("stiffness"):
@@ -164,15 +165,6 @@ def _corner(veh: Reader, prefix: str, base_dir: Path) -> tuple[CornerSpec, dict[
         lift_off=lift_off,
     )
     return spec, values
-
-
-def _path(r: Reader, key: str, base_dir: Path) -> Path:
-    """A table's path, relative to the scenario's folder, resolved (a NUL byte, a link
-    loop or a name the system refuses is an error naming the key)."""
-    try:
-        return (base_dir / r.string(key)).resolve()
-    except (OSError, RuntimeError, ValueError) as exc:
-        raise r.error(key, f"cannot resolve the path ({exc})") from None
 
 
 def _read_rows(

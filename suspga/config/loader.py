@@ -30,7 +30,7 @@ from suspga.config.components import (
 from suspga.config.control import check_control, control_keys, read_control
 from suspga.config.designs import parameter_value, read_design
 from suspga.config.optimisers import ALGORITHMS, read_ga, read_objective, read_pareto
-from suspga.config.paths import MAX_SCENARIO_BYTES, read_mjcf, resolve_model_path
+from suspga.config.paths import MAX_SCENARIO_BYTES, read_mjcf, resolve_model_path, scenario_path
 from suspga.config.roads import MAX_ENVELOPE_M, ROAD_KEYS, read_road
 from suspga.config.scenario import (
     Scenario,
@@ -39,6 +39,8 @@ from suspga.config.scenario import (
 from suspga.config.yaml_reader import Reader, number, safe_load
 from suspga.control import compose as control
 from suspga.errors import InputError
+from suspga.linkage.hardpoints import Hardpoints
+from suspga.linkage.hardpoints import load as load_hardpoints
 from suspga.vehicles import DEFAULT_KIND
 from suspga.vehicles.base import Kind
 from suspga.vehicles.components import Fitted, compose, corner_values, parameter_names
@@ -141,8 +143,10 @@ def from_mapping(data: Any, *, file: str = "<memory>", base_dir: Path = Path()) 
         top.raw("vehicle", {}),
         file,
         "vehicle",
-        {"model", *control_keys(kind.corners), *by_key, *section_keys(component_corners(kind))},
+        {"model", *control_keys(kind.corners), *by_key, *section_keys(component_corners(kind))}
+        | ({"hardpoints"} if kind.linkage else set()),
     )
+    hardpoints = read_hardpoints(veh, base_dir) if kind.linkage else None
     base = dict(kind.defaults)
     for key, p in by_key.items():
         if veh.has(key):
@@ -162,10 +166,17 @@ def from_mapping(data: Any, *, file: str = "<memory>", base_dir: Path = Path()) 
         top.raw("simulation", {}), file, "simulation", {"timestep", "integrator", "duration"}
     )
     simulation = SimulationSpec(
-        timestep_s=sim.number("timestep", 0.001, positive=True),
+        timestep_s=sim.number("timestep", kind.max_timestep_s or 0.001, positive=True),
         integrator=sim.choice("integrator", INTEGRATOR_NAMES, "implicitfast"),
         duration_s=sim.number("duration", positive=True) if sim.has("duration") else None,
     )
+
+    if kind.max_timestep_s is not None and simulation.timestep_s > kind.max_timestep_s:
+        raise sim.error(
+            "timestep",
+            f"{simulation.timestep_s:g} s opens the linkage's loops: at most "
+            f"{kind.max_timestep_s:g} s",
+        )
 
     road = read_road(top.raw("road"), file, base_dir) if top.has("road") else None
     if road is None:
@@ -230,6 +241,7 @@ def from_mapping(data: Any, *, file: str = "<memory>", base_dir: Path = Path()) 
         kind_name=kind.name,
         components=chosen,
         controls=controls,
+        hardpoints=hardpoints,
         mjcf_xml=mjcf_xml,
         raw=data,
         base_dir=base_dir,
@@ -237,6 +249,17 @@ def from_mapping(data: Any, *, file: str = "<memory>", base_dir: Path = Path()) 
     check_control(scenario, {g.name: g for g in design})
     check_run(scenario, top, sim)
     return scenario
+
+
+def read_hardpoints(veh: Reader, base_dir: Path) -> Hardpoints:
+    """A linkage kind's ``vehicle.hardpoints``: a Chrono::Vehicle suspension JSON or
+    YAML file, relative to the scenario's folder (``linkage.hardpoints.load``)."""
+    if not veh.has("hardpoints"):
+        raise veh.error("hardpoints", "missing (the linkage corner's hardpoints file)")
+    path = scenario_path(veh, "hardpoints", base_dir)
+    if not path.is_file():
+        raise veh.error("hardpoints", f"no hardpoints file at {path}")
+    return load_hardpoints(path)
 
 
 def _complete_components(veh: Reader, kind: Kind, base: dict[str, float], genes: set[str]) -> None:

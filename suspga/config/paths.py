@@ -28,6 +28,16 @@ def shipped(folder: str, relative: str) -> Path:
     return _PACKAGE_DIR.parent / folder / relative
 
 
+def scenario_path(r: Reader, key: str, base_dir: Path) -> Path:
+    """A file a scenario names under ``key``, relative to the scenario's folder,
+    resolved (a NUL byte, a link loop or a name the system refuses is an error naming
+    the key)."""
+    try:
+        return (base_dir / r.string(key)).resolve()
+    except (OSError, RuntimeError, ValueError) as exc:
+        raise r.error(key, f"cannot resolve the path ({exc})") from None
+
+
 def default_scenario_path() -> Path:
     """The default study's scenario: the report's measured-road set-up (stand-in road)."""
     return shipped("scenarios", DEFAULT_SCENARIO)

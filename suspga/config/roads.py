@@ -9,6 +9,7 @@ from typing import Any
 
 import numpy as np
 
+from suspga.config.paths import scenario_path
 from suspga.config.yaml_reader import Reader, number
 from suspga.errors import InputError
 from suspga.roads import files as road_files
@@ -66,10 +67,7 @@ def read_road(data: Any, file: str, base_dir: Path, key: str = "road") -> Road:
     r = Reader(data, file, key, FILE_KEYS if key == "road" else FILE_KEYS - {"right_channel"})
     units = tuple(UNITS_TO_M)
     both = r.choice("units", units, "m") if r.has("units") else None
-    try:
-        road_path = (base_dir / r.string("path")).resolve()
-    except (OSError, RuntimeError) as exc:
-        raise r.error("path", f"cannot resolve the road path ({exc})") from None
+    road_path = scenario_path(r, "path", base_dir)
     if not road_path.exists():
         raise r.error("path", f"no road file at {road_path}")
 

@@ -23,6 +23,7 @@ from suspga.roads.two_track import track_of
 from suspga.vehicles import KINDS
 from suspga.vehicles.base import Kind
 from suspga.vehicles.components import CornerSpec, compose
+from suspga.vehicles.quarter_car_linkage import with_hardpoints
 
 MAX_POPULATION = 100_000
 MAX_GENERATIONS = 100_000
@@ -113,6 +114,8 @@ class Scenario:
             :class:`~suspga.vehicles.components.CornerSpec`); empty: a linear car.
         controls: the controlled corners, (corner prefix,
             :class:`~suspga.control.ControlSpec`); empty: passive.
+        hardpoints: a linkage corner's hardpoints (``vehicle.hardpoints``,
+            ``linkage.hardpoints.Hardpoints``) for a kind that carries one, else None.
         mjcf_xml: the MJCF's text, read once: a pickled scenario (a Dask worker's)
             needs no file.
         raw: the YAML mapping as read.
@@ -138,6 +141,7 @@ class Scenario:
     kind_name: str = "quarter_car"
     components: tuple[tuple[str, CornerSpec], ...] = ()
     controls: tuple[tuple[str, ControlSpec], ...] = ()
+    hardpoints: Any = field(default=None, repr=False, compare=False)
     mjcf_xml: str = field(default="", repr=False)
     raw: Mapping[str, Any] = field(default_factory=dict, repr=False, compare=False)
     base_dir: Path = field(default=Path(), repr=False, compare=False)
@@ -146,7 +150,8 @@ class Scenario:
     def kind(self) -> Kind:
         """The vehicle kind (its MJCF's declaration, read once when loading), with the
         scenario's nonlinear components (``vehicles.components.compose``)."""
-        return control.compose(compose(KINDS[self.kind_name], self.components), self.controls)
+        kind = control.compose(compose(KINDS[self.kind_name], self.components), self.controls)
+        return kind if self.hardpoints is None else with_hardpoints(kind, self.hardpoints)
 
     def at_speed(self, speed_mps: float) -> Scenario:
         """The same study driven at one speed only."""

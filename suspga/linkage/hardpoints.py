@@ -71,6 +71,31 @@ _CHRONO = {
         "wheel_centre": ("Spindle", "COM"),
     }),
 }  # fmt: skip
+# how a corner is drawn: link -> its hardpoints in drawing order, per template; the
+# spring's two ends; each link's colour
+LINKS = {
+    "double_wishbone": {
+        "lower_arm": ("lower_arm_front", "lower_arm_upright", "lower_arm_back"),
+        "upper_arm": ("upper_arm_front", "upper_arm_upright", "upper_arm_back"),
+        "upright": ("lower_arm_upright", "wheel_centre", "upper_arm_upright"),
+        "steering_arm": ("wheel_centre", "tierod_upright"),
+        "tierod": ("tierod_chassis", "tierod_upright"),
+    },
+    "macpherson": {
+        "lower_arm": ("lower_arm_front", "lower_arm_upright", "lower_arm_back"),
+        "upright": ("lower_arm_upright", "wheel_centre", "strut_upright"),
+        "strut": ("strut_chassis", "strut_upright"),
+        "steering_arm": ("wheel_centre", "tierod_upright"),
+        "tierod": ("tierod_chassis", "tierod_upright"),
+    },
+}
+SPRING = {"double_wishbone": ("spring_chassis", "spring_arm"),
+          "macpherson": ("strut_chassis", "strut_upright")}  # fmt: skip
+COLOURS = {
+    "lower_arm": (0.20, 0.45, 0.80), "upper_arm": (0.20, 0.65, 0.45),
+    "upright": (0.85, 0.45, 0.10), "steering_arm": (0.85, 0.45, 0.10),
+    "tierod": (0.60, 0.20, 0.70), "strut": (0.45, 0.45, 0.45),
+}  # fmt: skip
 MIN_LENGTH_M = 1e-3  # a link (arm, tie rod, strut) shorter than this is refused
 MAX_COORDINATE_M = 5.0  # a hardpoint further than this from the frame's origin is refused
 

@@ -24,11 +24,17 @@ def angles_of(spin: np.ndarray, kingpin: np.ndarray, side: float) -> tuple[float
     spin axis (3,) and the kingpin axis (3,, pointing up) of a corner on ``side`` (+1
     left, -1 right)."""
     y_out = side * spin[1]
-    camber = np.degrees(np.arctan2(-spin[2], y_out))
+    camber = camber_of(spin, side)
     toe = np.degrees(np.arctan2(spin[0], y_out))
     caster = np.degrees(np.arctan2(-kingpin[0], kingpin[2]))
     inclination = np.degrees(np.arctan2(-side * kingpin[1], kingpin[2]))
     return float(camber), float(toe), float(caster), float(inclination)
+
+
+def camber_of(spin: np.ndarray, side: float) -> np.ndarray:
+    """Camber (deg, + top outward) from the wheel's outward spin axis, (3,) or (3, ...)
+    (any length: only its direction counts), of a corner on ``side``."""
+    return np.degrees(np.arctan2(-spin[2], side * spin[1]))
 
 
 def at_ground(

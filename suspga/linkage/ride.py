@@ -23,14 +23,18 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from suspga.config.paths import shipped
 from suspga.linkage import mjcf
 from suspga.linkage.hardpoints import Hardpoints
 from suspga.linkage.kinematics import angles_of
+from suspga.sim.equilibrium import static_equilibrium
 
 GRAVITY_MPS2 = 9.81
 LINK_MASS_KG = 0.5  # each arm (the tie rod, strut rod and tube half of it)
 DRAG = 0.0  # joint damping of the linkage's joints: none (the damper is the strut's)
-SETTLE_DAMPING, SETTLE_S = 200.0, 2.0  # N.s/m or N.m.s/rad on every joint while it settles
+BASE_MJCF = "quarter_car_linkage/quarter_car_linkage.xml"  # under mjcf/
+POINT_SITE = "hp_"  # a hardpoint's site and sensor: hp_<point>
+FULLPHYSICS = mujoco.mjtState.mjSTATE_FULLPHYSICS
 
 
 @dataclass(frozen=True)
@@ -104,68 +108,97 @@ class Built:
     preload_n: float
 
 
-def build(h: Hardpoints, car: LinkageCar) -> Built:
-    """The car's model and its static equilibrium: the spring's free length that holds
-    the design position at rest, then the settled pose (the loops' equality
-    constraints give a little under the static load)."""
-    spec = mjcf.corner_spec(car.timestep)
-    spec.option.gravity = [0.0, 0.0, -GRAVITY_MPS2]
-    spec.option.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONTACT  # parts overlap; none touch
-    spec.option.jacobian = mujoco.mjtJacobian.mjJAC_DENSE
-    body = spec.worldbody.add_body(name="body")
-    body.add_joint(name="heave", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0, 0, 1])
-    top = h.points["lower_arm_front"]
-    body.add_geom(type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.3, 0.3, 0.05],
-                  pos=top + np.array([0, 0, 0.3]), mass=car.sprung_mass)  # fmt: skip
+def spec_of(h: Hardpoints) -> mujoco.MjSpec:
+    """The shipped MJCF (``mjcf/quarter_car_linkage/``) with the corner of ``h``
+    attached (:func:`attach`)."""
+    spec = mujoco.MjSpec.from_string(shipped("mjcf", BASE_MJCF).read_text(encoding="utf-8"))
+    attach(spec, h)
+    return spec
+
+
+def attach(spec: mujoco.MjSpec, h: Hardpoints) -> None:
+    """Adds the corner of ``h`` under the spec's ``body`` (its frame the hardpoints'):
+    arms, upright (with a sphere of the wheel's mass at the wheel centre), tie rod or
+    strut, their loop closures at the settings that close them (``mjcf``), the sites
+    the MJCF names, a site and a ``framepos`` sensor ``hp_<point>`` on the body that
+    carries each hardpoint, and ``tyre_ref`` under the wheel centre."""
+    body = spec.body("body")
     mjcf.add_corner(spec, h, body, rig=False, damping=DRAG, mass_kg=LINK_MASS_KG)
+    p = h.points
     upright = spec.body("upright")
     upright.add_geom(type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[0.05, 0, 0],
-                     pos=h.points["wheel_centre"] - h.points["lower_arm_upright"],
-                     mass=car.unsprung_mass)  # fmt: skip
-    spec.worldbody.add_site(name="tyre_ref", pos=h.points["wheel_centre"])
-    tendon = spec.add_tendon(name="spring", stiffness=car.spring_rate, damping=car.damping)
-    tendon.wrap_site("spring_top")
-    tendon.wrap_site("spring_bottom")
-    tyre = spec.add_actuator(name="tyre", trntype=mujoco.mjtTrn.mjTRN_SITE, target="wheel_centre",
-                             refsite="tyre_ref")  # fmt: skip
-    tyre.gear = [0, 0, 1, 0, 0, 0]
-    tyre.gainprm[0] = 1.0
-    tyre.biastype = mujoco.mjtBias.mjBIAS_AFFINE
-    tyre.biasprm[:3] = [0.0, -car.tire_stiffness, -car.tire_damping]
-    if car.lift_off:
-        tyre.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
-        tyre.forcerange = [0.0, np.inf]
-    model = spec.compile()
-    static = float(np.sum(model.body_mass) * GRAVITY_MPS2)
-    free = _free_length(model, static)
-    model.tendon_lengthspring[0] = free
-    data = mujoco.MjData(model)
-    data.ctrl[0] = static
-    model.dof_damping[:] = SETTLE_DAMPING
-    mujoco.mj_step(model, data, nstep=round(SETTLE_S / car.timestep))
-    model.dof_damping[:] = DRAG
-    mujoco.mj_forward(model, data)
-    preload = car.spring_rate * (free - float(data.ten_length[0]))
-    return Built(model, data.qpos.copy(), static, preload)
+                     pos=p["wheel_centre"] - p["lower_arm_upright"],
+                     mass=LinkageCar.unsprung_mass - LINK_MASS_KG)  # fmt: skip
+    for name, point in p.items():
+        carrier, origin = mjcf.CARRIED.get(name, ("body", None))
+        at = point if origin is None else point - p[origin]
+        spec.body(carrier).add_site(name=POINT_SITE + name, pos=at)
+        spec.add_sensor(name=POINT_SITE + name, type=mujoco.mjtSensor.mjSENS_FRAMEPOS,
+                        objtype=mujoco.mjtObj.mjOBJ_SITE, objname=POINT_SITE + name)  # fmt: skip
+    spec.site("tyre_ref").pos = p["wheel_centre"]
 
 
-def _free_length(model: mujoco.MjModel, static_n: float) -> float:
-    """The spring's free length (m) that holds the design position at rest under
-    gravity and the tyre's static load: the lower arm's angular acceleration at rest
-    (the mechanism's one freedom relative to the body) is affine in it."""
+def rest(model: mujoco.MjModel, prefix: str = "") -> None:
+    """Places a design's rest at its design position, in place: ``tyre_ref`` raised
+    above the wheel centre by the static load over kt (the tyre carries the car there
+    with the road at the datum and no control), and the spring's free length that
+    holds the arms there (:func:`_free_length`)."""
     data = mujoco.MjData(model)
-    data.ctrl[0] = static_n
-    arm = model.joint("lower_arm_joint").dofadr[0]
+    mujoco.mj_kinematics(model, data)
+    weight = float(model.body_subtreemass[model.body(prefix + "body").id] * -model.opt.gravity[2])
+    tyre = model.actuator(prefix + "tire").id
+    kt = -float(model.actuator_biasprm[tyre, 1])
+    centre = float(data.site(prefix + "wheel_centre").xpos[2])
+    model.site_pos[model.site(prefix + "tyre_ref").id, 2] = centre + weight / kt
+    spring = model.tendon(prefix + "spring").id
+    model.tendon_lengthspring[spring] = _free_length(model, data, prefix)
+
+
+def _free_length(model: mujoco.MjModel, data: mujoco.MjData, prefix: str) -> float:
+    """The spring's free length (m) that holds the design position at rest: the lower
+    arm's angular acceleration there (the mechanism's one freedom relative to the
+    body) is affine in it."""
+    arm = model.joint(prefix + "lower_arm_joint").dofadr[0]
+    spring = model.tendon(prefix + "spring").id
+    data.qpos[:] = model.qpos0
+    data.qvel[:] = 0.0
+    data.ctrl[:] = 0.0
 
     def acceleration(free: float) -> float:
-        model.tendon_lengthspring[0] = free
+        model.tendon_lengthspring[spring] = free
         mujoco.mj_forward(model, data)
         return float(data.qacc[arm])
 
     mujoco.mj_forward(model, data)
-    design = float(data.ten_length[0])
+    design = float(data.ten_length[spring])
     a0, a1 = acceleration(design), acceleration(design + 0.01)
     return design - a0 * 0.01 / (a1 - a0)
+
+
+def build(h: Hardpoints, car: LinkageCar) -> Built:
+    """The car's model and its static equilibrium (:func:`rest`, then
+    ``sim.equilibrium``: the loops' equality constraints give a little under the load)."""
+    spec = spec_of(h)
+    spec.option.timestep = car.timestep
+    model = spec.compile()
+    spring, tyre = model.tendon("spring").id, model.actuator("tire").id
+    model.tendon_stiffness[spring] = car.spring_rate
+    model.tendon_damping[spring] = car.damping
+    model.actuator_biasprm[tyre, 1:3] = [-car.tire_stiffness, -car.tire_damping]
+    model.body_mass[model.body("body").id] = car.sprung_mass
+    model.body_mass[model.body("upright").id] = car.unsprung_mass
+    if car.lift_off:
+        model.actuator_forcelimited[tyre] = 1
+        model.actuator_forcerange[tyre] = [0.0, np.inf]
+    mujoco.mj_setConst(model, mujoco.MjData(model))
+    rest(model)
+    eq = static_equilibrium(model)
+    static = float(eq.actuator_forces_n[tyre])
+    data = mujoco.MjData(model)
+    mujoco.mj_setState(model, data, eq.state, FULLPHYSICS)
+    mujoco.mj_forward(model, data)
+    free = float(model.tendon_lengthspring[spring, 0])
+    return Built(model, eq.qpos, static, car.spring_rate * (free - float(data.ten_length[spring])))
 
 
 def masses(built: Built) -> tuple[float, float, float]:
@@ -214,7 +247,7 @@ def run(
     body0 = float(data.qpos[heave.qposadr[0]])
     centre0 = data.site("wheel_centre").xpos.copy()
     for k in range(n):
-        data.ctrl[0] = static + kt * elevation_m[k] + ct * velocity_mps[k]
+        data.ctrl[0] = kt * elevation_m[k] + ct * velocity_mps[k]
         mujoco.mj_step1(model, data)
         centre = data.site("wheel_centre").xpos
         spin = data.site("spin").xpos - centre

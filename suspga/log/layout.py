@@ -120,6 +120,21 @@ REPLAY = {
 }
 
 
+# a linkage corner's ride: closer, from ahead of the wheel and a little outboard, so
+# that the arms, upright and tie rod are seen swinging between the body and the wheel
+LINKAGE_REPLAY = {
+    **REPLAY,
+    "foxglovePanelTitle": "3D replay of the design (the corner from ahead, following the body)",
+    "cameraState": {
+        "distance": 2.4,
+        "perspective": True,
+        "phi": 68,
+        "thetaOffset": 110,
+        "targetOffset": [0, 0.4, -0.25],
+    },
+}
+
+
 def _progress(algorithm: str, objectives: Sequence[str]) -> dict[str, dict]:
     """The optimiser's two panels, against the simulations run (whole numbers: a
     generation axis of a short run ticks by halves): GA: the best objective on its own
@@ -281,7 +296,7 @@ def build_layout(
     }
     return {
         "configById": {
-            "3D!replay": REPLAY,
+            "3D!replay": LINKAGE_REPLAY if kind.linkage else REPLAY,
             **progress,
             **responses,
             "Tab!responses": tab_panel,

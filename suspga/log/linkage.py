@@ -33,7 +33,7 @@ from foxglove import messages as fm
 from foxglove.mcap import MCAPWriteOptions
 
 from suspga import __version__
-from suspga.linkage.hardpoints import Hardpoints
+from suspga.linkage.hardpoints import COLOURS, LINKS, SPRING, Hardpoints
 from suspga.linkage.kinematics import Kinematics
 from suspga.log import scene
 from suspga.log.schema import METADATA, SCHEMA_VERSION
@@ -50,30 +50,6 @@ PER_TRAVEL = (*SWEPT, "roll_centre_height_m", "scrub_radius_m", "trail_m", "whee
 AT_DESIGN = ("camber_gain_deg_per_m", "bump_steer_deg_per_m", "motion_ratio_design")
 WHEEL_WIDTH_M = 0.25
 CHASSIS_FRAME = "chassis"  # fixed at the world's origin (the suspension's frame)
-# link -> its hardpoints in drawing order, per template
-LINKS = {
-    "double_wishbone": {
-        "lower_arm": ("lower_arm_front", "lower_arm_upright", "lower_arm_back"),
-        "upper_arm": ("upper_arm_front", "upper_arm_upright", "upper_arm_back"),
-        "upright": ("lower_arm_upright", "wheel_centre", "upper_arm_upright"),
-        "steering_arm": ("wheel_centre", "tierod_upright"),
-        "tierod": ("tierod_chassis", "tierod_upright"),
-    },
-    "macpherson": {
-        "lower_arm": ("lower_arm_front", "lower_arm_upright", "lower_arm_back"),
-        "upright": ("lower_arm_upright", "wheel_centre", "strut_upright"),
-        "strut": ("strut_chassis", "strut_upright"),
-        "steering_arm": ("wheel_centre", "tierod_upright"),
-        "tierod": ("tierod_chassis", "tierod_upright"),
-    },
-}
-SPRING = {"double_wishbone": ("spring_chassis", "spring_arm"),
-          "macpherson": ("strut_chassis", "strut_upright")}  # fmt: skip
-COLOURS = {
-    "lower_arm": (0.20, 0.45, 0.80), "upper_arm": (0.20, 0.65, 0.45),
-    "upright": (0.85, 0.45, 0.10), "steering_arm": (0.85, 0.45, 0.10),
-    "tierod": (0.60, 0.20, 0.70), "strut": (0.45, 0.45, 0.45),
-}  # fmt: skip
 SPRING_RGB = (0.80, 0.15, 0.15)
 PIVOT_RGB = (0.15, 0.15, 0.15)
 

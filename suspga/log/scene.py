@@ -1,9 +1,10 @@
 """The 3D replay in Foxglove: a kind's :class:`~suspga.vehicles.base.Rig` as
 ``foxglove.FrameTransforms`` and ``foxglove.SceneUpdate`` messages.
 
-The kind says what moves where (boxes, wheels, springs, in the world frame); this
-module only draws: the road as a line, wheels as cylinders, bodies as boxes locked
-to their frames, springs as zig-zag lines.
+The kind says what moves where (boxes, wheels, springs, a linkage's links, in the
+world frame); this module only draws: the road as a line, wheels as cylinders, bodies
+as boxes locked to their frames, springs as zig-zag lines, links as lines through
+their points.
 
 Vertical motion is drawn exaggerated when it is small (:func:`exaggeration`: mm of
 motion over a smooth road would look still): every height is scaled about its rest
@@ -18,7 +19,7 @@ magenta at c_max (or the force limit), the scene's label says so.
 The scene is complete at every instant, also after a seek (when the viewer replays
 only the latest message of each topic before the new time): everything that does not
 change shape (the road, the wheels, the bodies, locked to their frames) is one message
-on its own topic, ``/scene/static``; each frame's springs go to ``/scene`` and each
+on its own topic, ``/scene/static``; each frame's springs and links go to ``/scene`` and each
 frame's transforms, with a ``ground`` frame under the car for a grid that follows
 it, to ``/tf``. Every transform and entity carries its log time.
 """
@@ -89,7 +90,7 @@ def frames(rig: Rig, road: RoadInput, start_ns: int, tracks: Mapping[str, RoadIn
         transforms = [
             _transform(
                 b.frame, float(b.x[k]), float(b.z[k]), float(b.pitch[k]), stamp,
-                roll=0.0 if b.roll is None else float(b.roll[k]),
+                roll=0.0 if b.roll is None else float(b.roll[k]), y=b.y,
             )
             for b in rig.boxes
         ]  # fmt: skip
@@ -120,6 +121,13 @@ def frames(rig: Rig, road: RoadInput, start_ns: int, tracks: Mapping[str, RoadIn
             for i, s in enumerate(rig.springs)
             if s.setting is not None
         ]
+        coils += [
+            _line_entity(
+                link.name, [fm.Point3(x=float(a), y=float(b), z=float(c)) for a, b, c in
+                            link.points[k]], link.rgb, link.width, stamp,
+            )
+            for link in rig.links
+        ]  # fmt: skip
         coils += [
             _contact_entity(
                 name, float(x[k]), float(z[k]), rig.airborne[name][k],
@@ -171,7 +179,20 @@ def scaled(rig: Rig, factor: float) -> Rig:
     springs = tuple(
         dataclasses.replace(s, low=about_rest(s.low), high=about_rest(s.high)) for s in rig.springs
     )
-    return dataclasses.replace(rig, boxes=boxes, wheels=wheels, springs=springs)
+    links = tuple(
+        dataclasses.replace(link, points=_points_about_rest(link.points, factor))
+        for link in rig.links
+    )
+    return dataclasses.replace(rig, boxes=boxes, wheels=wheels, springs=springs, links=links)
+
+
+def _points_about_rest(points: np.ndarray, factor: float) -> np.ndarray:
+    """A link's points (nstep, k, 3) with their moves from rest across (y) and up (z)
+    scaled by ``factor``, along the road (x) as they are: the arms swing as the wheel
+    and body they join do."""
+    out = points.copy()
+    out[..., 1:] = points[:1, :, 1:] + factor * (points[..., 1:] - points[:1, :, 1:])
+    return out
 
 
 EVENT_HOLD_S = 0.25  # a lift-off or a stop engaged stays drawn this long, s

@@ -40,9 +40,10 @@ def static_equilibrium(
     """Solves qacc(q) = 0 at zero velocity and zero control (or ``ctrl``) by Newton's
     method.
 
-    The Jacobian d(qacc)/dq comes from central differences of ``mj_forward``; for a
-    linear model one iteration is exact, and a nonlinear MJCF (bump stops,
-    progressive springs) converges in a few.
+    The Jacobian d(qacc)/dq comes from central differences of ``mj_forward`` (in
+    velocity space: a ball joint's quaternion is turned, not added to); for a linear
+    model one iteration is exact, and a nonlinear MJCF (bump stops, progressive
+    springs, a linkage's soft loop closures) converges in a few.
 
     Args:
         model: the compiled model with its parameters written.
@@ -72,13 +73,24 @@ def static_equilibrium(
         a = qacc(q)
         if np.max(np.abs(a)) < tol:
             break
-        jac = np.empty((model.nv, model.nq))
-        for j in range(model.nq):
-            dq = np.zeros(model.nq)
-            dq[j] = eps
-            jac[:, j] = (qacc(q + dq) - qacc(q - dq)) / (2 * eps)
-        q = q - np.linalg.solve(jac, a)
+        jac = np.empty((model.nv, model.nv))
+        for j in range(model.nv):
+            dv = np.zeros(model.nv)
+            dv[j] = eps
+            jac[:, j] = (qacc(_moved(model, q, dv)) - qacc(_moved(model, q, -dv))) / (2 * eps)
+        q = _moved(model, q, -np.linalg.solve(jac, a))
     qacc(q)
     state = np.empty(mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_FULLPHYSICS))
     mujoco.mj_getState(model, data, state, mujoco.mjtState.mjSTATE_FULLPHYSICS)
     return Equilibrium(qpos=q.copy(), actuator_forces_n=data.actuator_force.copy(), state=state)
+
+
+def _moved(model: mujoco.MjModel, q: np.ndarray, dv: np.ndarray) -> np.ndarray:
+    """q moved by the velocity-space step dv (nv,): q + dv when every coordinate is a
+    slide or hinge angle (nq = nv), else along each joint's own tangent (a ball joint's
+    quaternion turned by its rotation vector, ``mj_integratePos``)."""
+    if model.nq == model.nv:
+        return q + dv
+    out = q.copy()
+    mujoco.mj_integratePos(model, out, dv, 1.0)
+    return out

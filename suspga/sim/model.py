@@ -19,6 +19,7 @@ import numpy as np
 from suspga.config.scenario import Scenario
 from suspga.control import compose as control
 from suspga.errors import InputError
+from suspga.linkage import ride
 from suspga.vehicles import components
 from suspga.vehicles.base import Kind
 
@@ -74,7 +75,8 @@ def build_model(
 
 
 def vehicle_spec(scen: Scenario) -> mujoco.MjSpec:
-    """The scenario's MJCF as a spec, with its nonlinear components added
+    """The scenario's MJCF as a spec, with its linkage corner built from its hardpoints
+    (``linkage.ride.attach``), its nonlinear components added
     (``vehicles.components``: damper actuators, stop tendons, the tyre's force
     range) and, on each such corner, sensors of its suspension's velocity and its
     tyre's force; a scenario without components gets its MJCF as written. Its assets
@@ -82,6 +84,8 @@ def vehicle_spec(scen: Scenario) -> mujoco.MjSpec:
     does for a file."""
     model_spec = mujoco.MjSpec.from_string(scen.mjcf_xml)
     model_spec.modelfiledir = str(Path(scen.model_path).parent)
+    if scen.hardpoints is not None:
+        ride.attach(model_spec, scen.hardpoints)
     for corner, chosen in scen.kind.fitted():
         components.add_to_spec(model_spec, corner, chosen, scen.parameters())
         model_spec.add_sensor(
@@ -184,6 +188,13 @@ def copy_prefix(i: int) -> str:
     return f"c{i}_"
 
 
+# the options a pack takes from its vehicle (the solver's: a linkage's loop closures)
+OPTIONS_PACKED = (
+    "timestep", "integrator", "gravity", "disableflags", "enableflags", "tolerance",
+    "iterations", "jacobian", "solver", "cone", "ls_iterations", "ls_tolerance",
+)  # fmt: skip
+
+
 def build_pack(scen: Scenario, copies: int) -> mujoco.MjModel:
     """``copies`` copies of the scenario's vehicle as separate kinematic trees of one
     model (MjSpec ``attach``, each copy's names prefixed ``c<i>_``), with the
@@ -206,7 +217,7 @@ def build_pack(scen: Scenario, copies: int) -> mujoco.MjModel:
     try:
         parent = mujoco.MjSpec()
         first = vehicle_spec(scen)
-        for field in ("timestep", "integrator", "gravity", "disableflags", "enableflags"):
+        for field in OPTIONS_PACKED:
             setattr(parent.option, field, getattr(first.option, field))
         for i in range(copies):
             child = vehicle_spec(scen)
@@ -340,8 +351,9 @@ def _exact_numbers(root: ET.Element, spec: mujoco.MjSpec) -> None:
             _rewrite(element, "gainprm", a.gainprm)
             _rewrite(element, "biasprm", a.biasprm)
             _rewrite(element, "forcerange", a.forcerange)
-    for element in root.iter("fixed"):
+    for element in (*root.iter("fixed"), *root.iter("spatial")):
         t = spec.tendon(element.get("name")) if element.get("name") else None
         if t is not None:
             _rewrite(element, "stiffness", t.stiffness)
+            _rewrite(element, "damping", t.damping)
             _rewrite(element, "springlength", t.springlength)

@@ -17,7 +17,13 @@ from suspga.control import laws as control_laws
 from suspga.vehicles import components
 from suspga.vehicles.base import Kind, Parameter
 
-MODULES = ("quarter_car", "half_car", "quarter_car_seat", "full_car")  # the registering line
+MODULES = (
+    "quarter_car",
+    "half_car",
+    "quarter_car_seat",
+    "full_car",
+    "quarter_car_linkage",
+)  # the registering line
 
 KINDS: dict[str, Kind] = {
     kind.name: kind

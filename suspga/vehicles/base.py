@@ -97,6 +97,10 @@ def tendon_stiffness(tendon: str) -> Field:
     return lambda model, prefix: (model.tendon_stiffness, model.tendon(prefix + tendon).id)
 
 
+def tendon_damping(tendon: str) -> Field:
+    return lambda model, prefix: (model.tendon_damping, model.tendon(prefix + tendon).id)
+
+
 def body_mass(body: str) -> Field:
     return lambda model, prefix: (model.body_mass, model.body(prefix + body).id)
 
@@ -290,6 +294,7 @@ class Box:
         rgb: colour.
         roll: (nstep,) rotation about x after the pitch, rad (positive: left side
             up), or None (none).
+        y: its frame's lateral position, m (left: positive).
     """
 
     frame: str
@@ -300,6 +305,7 @@ class Box:
     pitch: np.ndarray
     rgb: tuple[float, float, float] = (0.55, 0.6, 0.7)
     roll: np.ndarray | None = None
+    y: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -326,13 +332,33 @@ class Spring:
 
 
 @dataclass(frozen=True)
+class Link:
+    """A linkage's part drawn as a line through its points (an arm's pivots and ball
+    joint, the tie rod's two ends), in the world frame.
+
+    Attributes:
+        name: what it is (``lower_arm``), its entity's id.
+        points: (nstep, k, 3) its k points' positions (x along the road, y left, z
+            up), m.
+        rgb: colour.
+        width: line width, m.
+    """
+
+    name: str
+    points: np.ndarray
+    rgb: tuple[float, float, float]
+    width: float = 0.03
+
+
+@dataclass(frozen=True)
 class Rig:
     """How one design's replay is drawn: boxes, wheels (frame, x (nstep,), centre
     height (nstep,)) and springs, all in the world frame; ``airborne``: wheel frame ->
     (nstep,) whether its tyre is off the road (the gap is drawn red); ``wheel_y``:
     wheel frame -> its lateral position (m, left positive; absent: 0); ``tracks``:
     wheel path (``left``, ``right``) -> the lateral position of its road line (m;
-    empty: one road line, the centreline, at 0)."""
+    empty: one road line, the centreline, at 0); ``links``: a linkage corner's arms,
+    upright, tie rod (or strut) and spring, drawn as lines that move with the car."""
 
     boxes: tuple[Box, ...]
     wheels: tuple[tuple[str, np.ndarray, np.ndarray], ...]
@@ -340,6 +366,7 @@ class Rig:
     airborne: Mapping[str, np.ndarray] = dataclasses.field(default_factory=dict)
     wheel_y: Mapping[str, float] = dataclasses.field(default_factory=dict)
     tracks: Mapping[str, float] = dataclasses.field(default_factory=dict)
+    links: tuple[Link, ...] = ()
 
 
 WHEEL_RADIUS_M = 0.3  # as in the shipped MJCFs and as drawn
@@ -386,6 +413,10 @@ class Kind:
             pack-size sweep, docs/performance.md); None: the simulator's default.
         controls: the scenario's controlled corners, (corner prefix,
             ``control.ControlSpec``); empty: passive (``control.compose`` fills it).
+        max_timestep_s: the largest simulation step the kind's MJCF holds together
+            at (a linkage's loop closures), s, and a scenario's default; None: any.
+        linkage: its corner is a linkage built from the scenario's
+            ``vehicle.hardpoints`` file (``suspga.linkage``).
     """
 
     name: str
@@ -414,6 +445,8 @@ class Kind:
     derive: Callable[[Any, Sequence[Mapping[str, float]]], Any] | None = None
     max_pack: int | None = None
     controls: tuple[tuple[str, Any], ...] = ()
+    max_timestep_s: float | None = None
+    linkage: bool = False
 
     def fitted(self) -> tuple[tuple[Any, Any], ...]:
         """The corners that carry nonlinear components, with their choice: ((

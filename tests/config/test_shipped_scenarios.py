@@ -9,6 +9,7 @@ import dataclasses
 import pytest
 
 from suspga import config
+from suspga.roads.profile import SineRoad
 from tests.conftest import ROOT, worst_against_exact
 
 SCENARIOS = sorted((ROOT / "scenarios").glob("*.yaml"))
@@ -24,6 +25,8 @@ def test_shipped_scenario_agrees_with_the_exact_reference(path):
     )
     if scen.kind.components:  # its events lie further down its (short) road: all of it
         short = scen
+    if scen.kind.linkage:  # exact for small motions: 1 mm at 2 Hz
+        short = dataclasses.replace(short, road=SineRoad(4.0, 0.001, 16.0))
     if scen.kind.controls:  # a sampled law: its exact reference between samples
         worst = _worst_against_controlled(short)
     else:
@@ -31,6 +34,8 @@ def test_shipped_scenario_agrees_with_the_exact_reference(path):
     if not scen.road_envelope_m:
         # a point follower on a sampled road has no converged jerk peak (docs/design.md)
         worst.pop("max_abs_body_jerk", None)
+    if scen.kind.linkage:  # second order at design: held sample by sample to the
+        worst.pop("max_abs_wheel_lateral_m")  # geometric solve instead (its kind's tests)
     bad = {k: v for k, v in worst.items() if v > 0.005}
     assert not bad, f"relative errors above 0.5 %: {bad}"
 

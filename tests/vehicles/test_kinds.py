@@ -19,18 +19,26 @@ from tests.conftest import ROOT
 BOUNDS = {"N/m": [20000.0, 60000.0], "N.s/m": [1000.0, 4000.0]}
 
 
+LINKAGE = ROOT / "tests" / "data" / "suspensions" / "HMMWV_DoubleWishboneFront.json"
+
+
 def kind_scenario(kind: Kind) -> config.Scenario:
-    """A small scenario of ``kind``: its required genes, a gentle sine road."""
+    """A small scenario of ``kind``: its required genes, a gentle sine road (a linkage
+    corner: the HMMWV front's, at its step over a shorter road)."""
+    vehicle: dict = {"model": kind.name}
+    if kind.linkage:
+        vehicle["hardpoints"] = str(LINKAGE)
     return config.from_mapping(
         {
             "name": f"test-{kind.name}",
-            "vehicle": {"model": kind.name},
-            "road": {"kind": "sine", "wavelength": 12.2, "amplitude": 0.01, "length": 36.6},
+            "vehicle": vehicle,
+            "road": {"kind": "sine", "wavelength": 12.2, "amplitude": 0.01,
+                     "length": 12.2 if kind.linkage else 36.6},
             "speed": 24.4,
-            "simulation": {"timestep": 0.0005},
+            "simulation": {"timestep": kind.max_timestep_s or 0.0005},
             "design": {g: BOUNDS[kind.parameters[g].unit] for g in kind.required},
         }
-    )
+    )  # fmt: skip
 
 
 @pytest.fixture(params=sorted(KINDS), ids=str)
@@ -43,11 +51,13 @@ def test_each_kind_has_its_mjcf_folder_declaring_it(kind):
     assert {f"{kind.name}.xml", "scene.xml", "README.md"} <= {p.name for p in folder.iterdir()}
     text = (folder / f"{kind.name}.xml").read_text()
     assert kind.name == "quarter_car" or f'data="{kind.name}"' in text
-    assert kind_scenario(kind).kind is kind
+    composed = kind_scenario(kind).kind  # a linkage's: with its corner's geometry
+    assert composed is kind or (kind.linkage and composed.name == kind.name)
 
 
 def test_each_kinds_tables_name_what_exists(kind):
     scen = kind_scenario(kind)
+    kind = scen.kind
     responses = kind.exact([scen.parameters()], scen.road_input)
     for signal in kind.signals:
         assert getattr(responses, signal.field).shape == (1, scen.nstep), signal
@@ -94,4 +104,8 @@ def test_each_kinds_responses_start_at_rest_at_equilibrium(kind):
     with Evaluator(flat) as ev:
         metrics = ev.evaluate([{}]).row(0)
     moving = {k: v for k, v in metrics.items() if not from_parameters(k) and k != "objective"}
-    assert max(abs(v) for v in moving.values() if np.isfinite(v)) < 1e-9, moving
+    limit = 1e-9
+    if kind.linkage:  # at rest to the solver's 1e-11 m/s^2 (its jerk to 1e-7 m/s^3), not 0
+        del moving["crest_factor"]  # a ratio of nothing to nothing
+        limit = 1e-6
+    assert max(abs(v) for v in moving.values() if np.isfinite(v)) < limit, moving
