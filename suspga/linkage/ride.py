@@ -29,7 +29,6 @@ from suspga.linkage.hardpoints import Hardpoints
 from suspga.linkage.kinematics import angles_of
 from suspga.sim.equilibrium import static_equilibrium
 
-GRAVITY_MPS2 = 9.81
 LINK_MASS_KG = 0.5  # each arm (the tie rod, strut rod and tube half of it)
 DRAG = 0.0  # joint damping of the linkage's joints: none (the damper is the strut's)
 BASE_MJCF = "quarter_car_linkage/quarter_car_linkage.xml"  # under mjcf/
@@ -178,20 +177,19 @@ def _free_length(model: mujoco.MjModel, data: mujoco.MjData, prefix: str) -> flo
 def build(h: Hardpoints, car: LinkageCar) -> Built:
     """The car's model and its static equilibrium (:func:`rest`, then
     ``sim.equilibrium``: the loops' equality constraints give a little under the load)."""
+    from suspga.sim.model import write_parameters  # (the simulator builds with this module)
+    from suspga.vehicles import KINDS
+
     spec = spec_of(h)
     spec.option.timestep = car.timestep
     model = spec.compile()
     spring, tyre = model.tendon("spring").id, model.actuator("tire").id
-    model.tendon_stiffness[spring] = car.spring_rate
-    model.tendon_damping[spring] = car.damping
-    model.actuator_biasprm[tyre, 1:3] = [-car.tire_stiffness, -car.tire_damping]
-    model.body_mass[model.body("body").id] = car.sprung_mass
-    model.body_mass[model.body("upright").id] = car.unsprung_mass
     if car.lift_off:
         model.actuator_forcelimited[tyre] = 1
         model.actuator_forcerange[tyre] = [0.0, np.inf]
-    mujoco.mj_setConst(model, mujoco.MjData(model))
-    rest(model)
+    values = {"ks": car.spring_rate, "cs": car.damping, "kt": car.tire_stiffness,
+              "ct": car.tire_damping, "ms": car.sprung_mass, "mus": car.unsprung_mass}  # fmt: skip
+    write_parameters(model, KINDS["quarter_car_linkage"], values)  # and the kind's rest
     eq = static_equilibrium(model)
     static = float(eq.actuator_forces_n[tyre])
     data = mujoco.MjData(model)

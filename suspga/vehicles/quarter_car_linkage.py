@@ -58,7 +58,6 @@ PARAMETERS = registry(
     Parameter("mus", "unsprung_mass", "kg", "the upright's mass with its wheel and brake",
               body_mass("upright"), structural=True),
 )  # fmt: skip
-LINK_MASS_KG = 0.5  # each arm, the tie rod and the strut (``linkage.ride``)
 POINT_SENSOR = "hp_"  # hp_<point>: a hardpoint's position (framepos)
 MAX_TIMESTEP_S = 0.0002  # the loops close to 1e-7 m at this step (docs/linkage.md)
 
@@ -110,9 +109,9 @@ class LinkageCarResponses(BatchRows):
     point_names: tuple[str, ...] = ()
 
 
-def _every(r: Readout) -> int:
+def _every(timestep_s: float) -> int:
     """Samples between two replay frames."""
-    return max(1, round(1.0 / (POINTS_DRAWN_HZ * r.timestep_s)))
+    return max(1, round(1.0 / (POINTS_DRAWN_HZ * timestep_s)))
 
 
 def extract(r: Readout) -> LinkageCarResponses:
@@ -123,7 +122,7 @@ def extract(r: Readout) -> LinkageCarResponses:
     side = np.sign(spin[1][:, :1])  # the spin site sits outward of the wheel centre
     camber = _camber(spin, side)
     names = tuple(s[len(POINT_SENSOR) :] for s in r.slices if s.startswith(POINT_SENSOR))
-    every = _every(r)
+    every = _every(r.timestep_s)
     points = None
     if names:
         points = np.stack(
@@ -242,7 +241,7 @@ def rig(
     rigs = Rig(boxes=(), wheels=(("wheel", x_m, wheel_z),), springs=())
     if r.points_m is None or not template:
         return dataclasses.replace(rigs, boxes=(_body(r, index, x_m, None),))
-    every = max(1, round(1.0 / (POINTS_DRAWN_HZ * r.timestep_s)))
+    every = _every(r.timestep_s)
     frames = r.points_m[index]  # (nframe, npoint, 3), MuJoCo's world
     at = {n: i for i, n in enumerate(r.point_names)}
     centre = frames[0, at["wheel_centre"]]
