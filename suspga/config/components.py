@@ -48,7 +48,8 @@ MAX_TABLE_POINTS = 10_000
 
 # the kinds whose corners take nonlinear components (each has its nonlinear reference,
 # ``reference.nonlinear``); the seat car's corner takes only a controller
-COMPONENT_KINDS = ("quarter_car", "half_car", "full_car")
+COMPONENT_KINDS = ("quarter_car", "half_car", "full_car", "quarter_car_linkage")
+LINE_SECTIONS = ("damper", "tire")  # a linkage corner's: along its spring's line
 
 
 def component_corners(kind: Any) -> tuple[Any, ...]:
@@ -58,7 +59,7 @@ def component_corners(kind: Any) -> tuple[Any, ...]:
 
 def section_keys(corners: tuple[Any, ...]) -> set[str]:
     """Every ``vehicle:`` key the components of a kind's corners may use."""
-    return {c.prefix + s for c in corners for s in SECTIONS}
+    return {c.prefix + s for c in corners for s in (LINE_SECTIONS if c.line else SECTIONS)}
 
 
 def read_corners(
@@ -69,7 +70,7 @@ def read_corners(
     chosen: list[tuple[str, CornerSpec]] = []
     values: dict[str, float] = {}
     for corner in corners:
-        spec, corner_values = _corner(veh, corner.prefix, base_dir)
+        spec, corner_values = _corner(veh, corner.prefix, base_dir, bool(corner.line))
         for name, value in corner_values.items():
             unit = COMPONENT_PARAMETERS[name][0]
             if abs(value) > PHYSICAL_LIMITS[unit]:
@@ -88,14 +89,19 @@ def _section(veh: Reader, key: str, allowed: set[str]) -> Reader | None:
     return Reader(veh.raw(key), veh.file, veh.sub(key), allowed) if veh.has(key) else None
 
 
-def _corner(veh: Reader, prefix: str, base_dir: Path) -> tuple[CornerSpec, dict[str, float]]:
+def _corner(
+    veh: Reader, prefix: str, base_dir: Path, line: bool = False
+) -> tuple[CornerSpec, dict[str, float]]:
+    """A corner's sections; ``line``: a linkage corner's, whose damper acts along the
+    spring's line (its motion ratio the geometry's, not a key)."""
     values: dict[str, float] = {}
     damper, table, source = "linear", None, ""
-    r = _section(veh, prefix + "damper", {"kind", *BILINEAR, "path", "motion_ratio"})
+    ratio = set() if line else {"motion_ratio"}
+    r = _section(veh, prefix + "damper", {"kind", *BILINEAR, "path", *ratio})
     if r is not None:
         damper = r.choice("kind", DAMPER_KINDS)
-        allowed = {"linear": {"kind"}, "bilinear": {"kind", *BILINEAR, "motion_ratio"}}.get(
-            damper, {"kind", "path", "motion_ratio"}
+        allowed = {"linear": {"kind"}, "bilinear": {"kind", *BILINEAR, *ratio}}.get(
+            damper, {"kind", "path", *ratio}
         )
         r = Reader(r.data, r.file, r.key, allowed)
         for key in BILINEAR if damper == "bilinear" else ():

@@ -31,8 +31,8 @@ TIMESTEP_TOLERANCE = 1e-6  # relative: a rate or a delay this close is whole tim
 
 def control_keys(corners: tuple[Any, ...]) -> list[str]:
     """The ``vehicle:`` key of each corner's controller: ``control`` on a quarter car,
-    ``front_control`` ... on the half and full cars."""
-    return [c.prefix + "control" for c in corners]
+    ``front_control`` ... on the half and full cars (none on a linkage corner)."""
+    return [c.prefix + "control" for c in corners if not c.line]
 
 
 def read_control(

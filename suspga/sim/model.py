@@ -88,10 +88,11 @@ def vehicle_spec(scen: Scenario) -> mujoco.MjSpec:
         ride.attach(model_spec, scen.hardpoints)
     for corner, chosen in scen.kind.fitted():
         components.add_to_spec(model_spec, corner, chosen, scen.parameters())
+        along = corner.line  # a linkage corner's spring line, a tendon
         model_spec.add_sensor(
             name=corner.velocity_sensor,
-            type=mujoco.mjtSensor.mjSENS_JOINTVEL,
-            objtype=mujoco.mjtObj.mjOBJ_JOINT,
+            type=mujoco.mjtSensor.mjSENS_TENDONVEL if along else mujoco.mjtSensor.mjSENS_JOINTVEL,
+            objtype=mujoco.mjtObj.mjOBJ_TENDON if along else mujoco.mjtObj.mjOBJ_JOINT,
             objname=corner.joint,
         )
         if chosen.damper != "linear":

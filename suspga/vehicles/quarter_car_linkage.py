@@ -46,6 +46,7 @@ from suspga.vehicles.base import (
     tendon_damping,
     tendon_stiffness,
 )
+from suspga.vehicles.components import Corner, sensor_fields, static_weight
 
 PARAMETERS = registry(
     Parameter("ks", "suspension_stiffness", "N/m", "spring rate along the spring's line",
@@ -91,6 +92,13 @@ class LinkageCarResponses(BatchRows):
             (world frame, m) at :data:`POINTS_DRAWN_HZ`, in ``point_names`` order, for
             the replay; or None.
         point_names: the hardpoints of ``points_m``.
+        susp_velocity_mps: with nonlinear components, the spring line's extension
+            rate (m/s), else None.
+        tire_load_n: with nonlinear components, the tyre's total force (N), else None.
+        damper_force_n: a nonlinear damper's force along the line (N, + = resisting
+            extension), else None.
+        spring_force_n, stop_force_n: None (a joint corner's; a linkage corner has
+            its spring on the line and no stops).
     """
 
     time_s: np.ndarray
@@ -107,6 +115,11 @@ class LinkageCarResponses(BatchRows):
     spring_length_m: np.ndarray | None = None
     points_m: np.ndarray | None = None
     point_names: tuple[str, ...] = ()
+    susp_velocity_mps: np.ndarray | None = None
+    tire_load_n: np.ndarray | None = None
+    damper_force_n: np.ndarray | None = None
+    spring_force_n: np.ndarray | None = None
+    stop_force_n: np.ndarray | None = None
 
 
 def _every(timestep_s: float) -> int:
@@ -147,7 +160,24 @@ def extract(r: Readout) -> LinkageCarResponses:
         spring_length_m=r.value("spring_length"),
         points_m=points,
         point_names=names,
+        **sensor_fields(r, CORNERS),
     )
+
+
+def corner_responses(r: LinkageCarResponses) -> tuple[np.ndarray, ...]:
+    """The corner's travel, its spring line's extension rate, total tyre force and
+    static load."""
+    return r.susp_travel_m, r.susp_velocity_mps, r.tire_load_n, r.static_tire_force_n
+
+
+# a damper and a tyre that cannot pull attach along the spring's line
+CORNERS = (
+    Corner(
+        "", "spring", "tire", "ks", "cs", static_weight("ms"), corner_responses,
+        ("susp_velocity_mps", "tire_load_n", "damper_force_n", "spring_force_n", "stop_force_n"),
+        line=("spring_top", "spring_bottom"),
+    ),
+)  # fmt: skip
 
 
 def _camber(spin: np.ndarray, side: np.ndarray) -> np.ndarray:
@@ -350,8 +380,10 @@ def with_hardpoints(kind: Kind, h) -> Kind:
     ratio = _ratio(h)
     points = tuple(POINT_SENSOR + n for n in h.points)
 
+    base = kind.ride_metrics  # with a scenario's components' metrics, if any
+
     def metrics(responses, params, *, body_freq: str = "spring"):
-        return ride_metrics(responses, params, body_freq=body_freq, ratio=ratio)
+        return base(responses, params, body_freq=body_freq, ratio=ratio)
 
     return dataclasses.replace(
         kind,
@@ -397,6 +429,7 @@ KIND = Kind(
     rig=rig,
     population_axes=("max_abs_body_accel", "mean_abs_body_disp"),
     rest=lambda model, prefix: _rest(model, prefix),  # the spring's free length, tyre_ref
+    corners=CORNERS,
     max_pack=1,
     max_timestep_s=MAX_TIMESTEP_S,
     linkage=True,

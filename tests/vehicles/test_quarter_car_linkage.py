@@ -46,7 +46,7 @@ def rms(v: np.ndarray) -> np.ndarray:
 def simulated(scen, designs):
     model = build_model(scen)
     with BatchSimulator(model, scen.kind, scen.road_input(), nthread=2) as sim:
-        return sim.simulate_chunk(designs)
+        return sim.simulate_chunk([scen.parameters(d) for d in designs])
 
 
 def hardpoints_file(template: str, seed: int | None, tmp_path):
@@ -171,3 +171,85 @@ def test_a_hardpoints_key_belongs_to_the_linkage_kind_only(tmp_path):
     data["vehicle"]["model"] = "quarter_car"
     with pytest.raises(InputError, match="hardpoints"):
         config.from_mapping(data)
+
+
+def test_a_nonlinear_damper_acts_along_the_spring_line(tmp_path):
+    """A bilinear damper on the HMMWV corner's spring line (knee 5 mm/s, well inside
+    the motion) against the small-motion car written out by hand and integrated with
+    scipy (DOP853, tight tolerances): the line's extension rate MR (z_b' - z_w'), the
+    damper's force F(v) along it, MR F at the wheel; the r.m.s. body acceleration,
+    travel, tyre load and damper force within 0.5 %, the line's velocity as MuJoCo
+    reads it within 0.5 % of MR times the travel's rate."""
+    from scipy.integrate import solve_ivp
+
+    from suspga.linkage import ride
+    from suspga.vehicles.components import Fitted, corner_values
+
+    data = mapping(FILES["double_wishbone"])
+    data["vehicle"]["damper"] = {"kind": "bilinear", "bump_low": 6000.0, "bump_high": 2000.0,
+                                 "rebound_low": 15000.0, "rebound_high": 5000.0,
+                                 "knee": 0.005}  # fmt: skip
+    data["design"] = {"ks": [100000, 400000], "bump_low": [2000, 10000]}
+    scen = config.from_mapping(data)
+    design = {"ks": 200000.0, "bump_low": 6000.0}
+    p = scen.parameters(design)
+    assert p["cs"] == 0.0  # the damper replaces the line's linear damping
+    got = simulated(scen, [design])
+    h = load(FILES["double_wishbone"])
+    corner, chosen = scen.kind.fitted()[0]
+    fitted = Fitted(chosen, corner_values(corner, p))
+    car = ride.LinkageCar(sprung_mass=p["ms"], unsprung_mass=p["mus"], spring_rate=p["ks"],
+                          damping=0.0, tire_stiffness=p["kt"], tire_damping=p["ct"])  # fmt: skip
+    built = ride.build(h, car)
+    mr, _ = linkage.motion_ratio(h)
+    rate = linkage.wheel_rate(h, p["ks"], built.preload_n)
+    total, wheel, coupling = ride.masses(built)  # as reference.linkage.small_motion's
+    mass = np.array([[total - 2 * coupling + wheel, coupling - wheel], [coupling - wheel, wheel]])
+    inverse = np.linalg.inv(mass)
+    road = scen.road
+    speed = scen.speed_mps
+    k = 2 * np.pi / road.wavelength_m
+
+    def zg(t):
+        return road.amplitude_m * np.sin(k * speed * t), road.amplitude_m * k * speed * np.cos(
+            k * speed * t
+        )
+
+    def rhs(t, x):
+        g, gdot = zg(t)
+        line = mr * (x[2] - x[3])  # the line's extension rate
+        force = mr * float(fitted.damper_force(np.array([line]))[0])
+        q = -np.array([[rate, -rate], [-rate, rate + p["kt"]]]) @ x[:2]
+        q += np.array([-force, force]) - np.array([0.0, p["ct"] * x[3]])
+        q += np.array([0.0, p["kt"] * g + p["ct"] * gdot])
+        return np.r_[x[2:], inverse @ q]
+
+    t = got.time_s
+    sol = solve_ivp(rhs, (0, t[-1]), np.zeros(4), method="DOP853", t_eval=t, rtol=1e-10,
+                    atol=1e-13, max_step=1e-3)  # fmt: skip
+    x = sol.y
+    accel = np.array([rhs(ti, xi)[2] for ti, xi in zip(t, x.T, strict=True)])
+    g, gdot = zg(t)
+    tyre = p["kt"] * (g - x[1]) + p["ct"] * (gdot - x[3])
+    line = mr * (x[2] - x[3])
+    damper = fitted.damper_force(line)
+    assert np.abs(line).max() > 4 * 0.005  # the knee is crossed
+    for name, mine, theirs in (
+        ("accel", got.body_accel_mps2[0], accel),
+        ("travel", got.susp_travel_m[0], x[0] - x[1]),
+        ("tyre", got.tire_force_n[0], tyre),
+        ("damper", got.damper_force_n[0], damper),
+        ("line velocity", got.susp_velocity_mps[0], line),
+    ):
+        assert rms(mine) == pytest.approx(rms(theirs), rel=0.005), name
+
+
+def test_a_linkage_corner_takes_a_damper_and_a_tyre_section_only(tmp_path):
+    for section in ({"bump_stop": {"clearance": 0.04, "stiffness": 3e5}},
+                    {"spring": {"kind": "progressive", "k2": 1e5, "k3": 0.0}},
+                    {"damper": {"kind": "bilinear", "motion_ratio": 0.5}},
+                    {"control": {"law": "skyhook"}}):  # fmt: skip
+        data = mapping(FILES["double_wishbone"])
+        data["vehicle"].update(section)
+        with pytest.raises(InputError, match="vehicle"):
+            config.from_mapping(data)

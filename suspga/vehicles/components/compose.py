@@ -66,21 +66,24 @@ def _compose(kind: Any, chosen: dict[str, CornerSpec]) -> Any:
             Plot(corner.prefix + "tire_load", _sentence(f"{where}total tyre force (N)"),
                  (corner.prefix + "tire_load",), group=group)
         )  # fmt: skip
-        signals.append(Signal(corner.prefix + "spring_force", spring, "N", f"{where}spring force"))
-        forces = [corner.prefix + "spring_force"]
-        if spec.bump_stop or spec.rebound_stop:
+        if not corner.line:  # a linkage's spring is the kind's own (its line's length)
             signals.append(
-                Signal(corner.prefix + "stop_force", stop, "N", f"{where}stop force (+ = up)")
+                Signal(corner.prefix + "spring_force", spring, "N", f"{where}spring force")
             )
-            forces.append(corner.prefix + "stop_force")
-        plots.append(
-            Plot(
-                corner.prefix + "spring_stop_force",
-                _sentence(f"{where}spring and stop forces on the body (N)"),
-                tuple(forces),
-                group=group,
+            forces = [corner.prefix + "spring_force"]
+            if spec.bump_stop or spec.rebound_stop:
+                signals.append(
+                    Signal(corner.prefix + "stop_force", stop, "N", f"{where}stop force (+ = up)")
+                )
+                forces.append(corner.prefix + "stop_force")
+            plots.append(
+                Plot(
+                    corner.prefix + "spring_stop_force",
+                    _sentence(f"{where}spring and stop forces on the body (N)"),
+                    tuple(forces),
+                    group=group,
+                )
             )
-        )
         if spec.damper != "linear":
             sensors.append(corner.damper_sensor)
             signals.append(
@@ -108,10 +111,11 @@ def _compose(kind: Any, chosen: dict[str, CornerSpec]) -> Any:
         springs, airborne = list(drawn.springs), dict(drawn.airborne)
         for corner in corners:
             travel, _, tyre, static = corner.responses(responses)
-            fitted = Fitted(chosen[corner.prefix], corner_values(corner, params))
-            bump, rebound = fitted.stop_force(travel[index])
-            s = springs[corner.index]
-            springs[corner.index] = replace(s, engaged=(bump > 0) | (rebound > 0))
+            if not corner.line:  # (a linkage corner has no stops)
+                fitted = Fitted(chosen[corner.prefix], corner_values(corner, params))
+                bump, rebound = fitted.stop_force(travel[index])
+                s = springs[corner.index]
+                springs[corner.index] = replace(s, engaged=(bump > 0) | (rebound > 0))
             wheel = drawn.wheels[corner.index][0]
             airborne[wheel] = tyre[index] <= AIRBORNE_RATIO * static[index]
         return replace(drawn, springs=tuple(springs), airborne=airborne)
@@ -120,7 +124,7 @@ def _compose(kind: Any, chosen: dict[str, CornerSpec]) -> Any:
         """Each corner's spring force (N, + = up on the body, the static load
         included) and its stops' (bump minus rebound), from its travel."""
         changes = {}
-        for corner in corners:
+        for corner in (c for c in corners if not c.line):
             travel = corner.responses(responses)[0]
             springs, stops = [], []
             for i, p in enumerate(params):

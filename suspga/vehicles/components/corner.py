@@ -41,6 +41,10 @@ class Corner:
             progressive spring too.
         kt, ct, mus: the parameters holding its tyre's stiffness (N/m) and damping
             (N.s/m) and its unsprung mass (kg).
+        line: a linkage corner's spring line, its two sites (on the body, on the arm
+            or strut): ``joint`` then names the spatial tendon between them, whose
+            length is the extension coordinate, and a damper acts along it (its
+            motion ratio the geometry's); empty: a joint corner.
     """
 
     prefix: str
@@ -57,6 +61,7 @@ class Corner:
     kt: str = "kt"
     ct: str = "ct"
     mus: str = "mus"
+    line: tuple[str, ...] = ()
 
     def quarter_car(self, p: Mapping[str, float]) -> dict[str, float]:
         """The corner's own quarter car (a decentralised controller's model): its
@@ -76,7 +81,8 @@ class Corner:
 
     @property
     def velocity_sensor(self) -> str:
-        """The ``jointvel`` sensor the builder adds on its suspension joint."""
+        """The ``jointvel`` sensor the builder adds on its suspension joint (a line
+        corner's: ``tendonvel`` on its spring's line)."""
         return self.prefix + "susp_vel"
 
     @property

@@ -83,7 +83,11 @@ def add_to_spec(spec: Any, corner: Corner, chosen: CornerSpec, values: Mapping[s
         # the joint it would add the stops' and spring's actuators and, where the wheel
         # hangs from the body, the tyre's force carried through the suspension
         tendon = spec.add_tendon(name=corner.damper_tendon)
-        tendon.wrap_joint(corner.joint, 1.0)
+        if corner.line:  # along the spring's line, as long as it
+            for site in corner.line:
+                tendon.wrap_site(site)
+        else:
+            tendon.wrap_joint(corner.joint, 1.0)
         for i, (b0, b2, lo, hi) in enumerate(corner.joint_curve(curve).terms()):
             act = spec.add_actuator(
                 name=f"{names['damper']}{i}",
@@ -97,7 +101,10 @@ def add_to_spec(spec: Any, corner: Corner, chosen: CornerSpec, values: Mapping[s
             act.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
             act.forcerange = [lo, hi]
             act.ctrllimited = mujoco.mjtLimited.mjLIMITED_FALSE
-        spec.joint(corner.joint).damping[0] = 0.0
+        if corner.line:
+            spec.tendon(corner.joint).damping[0] = 0.0
+        else:
+            spec.joint(corner.joint).damping[0] = 0.0
     for stop in ("bump", "rebound"):
         if not getattr(chosen, f"{stop}_stop"):
             continue
@@ -145,14 +152,19 @@ def write(
     static ride height and stop rates."""
     names = _names(corner, prefix)
     fitted = Fitted(chosen, corner_values(corner, values))
-    joint = model.joint(prefix + corner.joint)
     curve = fitted.damper()
     if curve is not None:
-        model.dof_damping[int(joint.dofadr[0])] = 0.0
         for i, (b0, b2, lo, hi) in enumerate(corner.joint_curve(curve).terms()):
             a = model.actuator(f"{names['damper']}{i}").id
             model.actuator_biasprm[a, :3] = [b0, 0.0, b2]
             model.actuator_forcerange[a] = [lo, hi]
+    if corner.line:  # a damper and the tyre only (``config.components``)
+        if curve is not None:
+            model.tendon_damping[model.tendon(prefix + corner.joint).id] = 0.0
+        return
+    joint = model.joint(prefix + corner.joint)
+    if curve is not None:
+        model.dof_damping[int(joint.dofadr[0])] = 0.0
     qadr = int(joint.qposadr[0])
     if chosen.spring == "progressive":
         # MuJoCo: force = -(k1 x + p0 x^2 + p1 x^3), x = q - ref = -sign * compression
