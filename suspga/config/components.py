@@ -49,7 +49,8 @@ MAX_TABLE_POINTS = 10_000
 # the kinds whose corners take nonlinear components (each has its nonlinear reference,
 # ``reference.nonlinear``); the seat car's corner takes only a controller
 COMPONENT_KINDS = ("quarter_car", "half_car", "full_car", "quarter_car_linkage")
-LINE_SECTIONS = ("damper", "tire")  # a linkage corner's: along its spring's line
+# a linkage corner's: along its spring's line
+LINE_SECTIONS = ("damper", "bump_stop", "rebound_stop", "tire")
 
 
 def component_corners(kind: Any) -> tuple[Any, ...]:
@@ -148,6 +149,8 @@ def _corner(
                         "clearance", f"must be at least 0 m from ride height, got {clearance:g}"
                     )
                 values[stop + "_clearance"] = clearance
+            if r.has("table") and line:
+                raise r.error("table", "a linkage corner's stop takes a stiffness (no table)")
             if r.has("table"):
                 if r.has("stiffness"):
                     raise r.error("table", "give a stiffness or a table, not both")

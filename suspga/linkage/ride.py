@@ -32,6 +32,7 @@ from suspga.sim.equilibrium import static_equilibrium
 LINK_MASS_KG = 0.5  # each arm (the tie rod, strut rod and tube half of it)
 DRAG = 0.0  # joint damping of the linkage's joints: none (the damper is the strut's)
 BASE_MJCF = "quarter_car_linkage/quarter_car_linkage.xml"  # under mjcf/
+REST_ITERATIONS = 6  # Newton's, for each trial rest (it converges in three)
 POINT_SITE = "hp_"  # a hardpoint's site and sensor: hp_<point>
 FULLPHYSICS = mujoco.mjtState.mjSTATE_FULLPHYSICS
 
@@ -141,7 +142,8 @@ def rest(model: mujoco.MjModel, prefix: str = "") -> None:
     """Places a design's rest at its design position, in place: ``tyre_ref`` raised
     above the wheel centre by the static load over kt (the tyre carries the car there
     with the road at the datum and no control), and the spring's free length that
-    holds the arms there (:func:`_free_length`)."""
+    holds the arms there (:func:`_free_length`, then a secant step on the rest's
+    spring length: two trial rests by Newton's method)."""
     data = mujoco.MjData(model)
     mujoco.mj_kinematics(model, data)
     weight = float(model.body_subtreemass[model.body(prefix + "body").id] * -model.opt.gravity[2])
@@ -150,7 +152,25 @@ def rest(model: mujoco.MjModel, prefix: str = "") -> None:
     centre = float(data.site(prefix + "wheel_centre").xpos[2])
     model.site_pos[model.site(prefix + "tyre_ref").id, 2] = centre + weight / kt
     spring = model.tendon(prefix + "spring").id
-    model.tendon_lengthspring[spring] = _free_length(model, data, prefix)
+    free = _free_length(model, data, prefix)
+    mujoco.mj_forward(model, data)  # at the design position (qpos0)
+    design = float(data.ten_length[spring])
+
+    def short(length: float) -> float:
+        """How much longer the spring is at rest than at design, for a free length."""
+        model.tendon_lengthspring[spring] = length
+        eq = static_equilibrium(model, data, max_iter=REST_ITERATIONS)
+        mujoco.mj_setState(model, data, eq.state, FULLPHYSICS)
+        mujoco.mj_fwdPosition(model, data)
+        return float(data.ten_length[spring]) - design
+
+    # the loops' soft closures leave the rest a little off the design (the strut's by
+    # 0.7 mm of spring): a secant step on the free length puts it back (to ~1e-8 m)
+    g0 = short(free)
+    g1 = short(free - g0)
+    if g1 != g0:
+        free = free - g0 - g1 * (-g0) / (g1 - g0)
+    model.tendon_lengthspring[spring] = free
 
 
 def _free_length(model: mujoco.MjModel, data: mujoco.MjData, prefix: str) -> float:

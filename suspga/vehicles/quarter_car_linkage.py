@@ -165,12 +165,13 @@ def extract(r: Readout) -> LinkageCarResponses:
 
 
 def corner_responses(r: LinkageCarResponses) -> tuple[np.ndarray, ...]:
-    """The corner's travel, its spring line's extension rate, total tyre force and
-    static load."""
-    return r.susp_travel_m, r.susp_velocity_mps, r.tire_load_n, r.static_tire_force_n
+    """The corner's spring line: its extension from rest (= design) and its rate, then
+    the total tyre force and the static load."""
+    line = r.spring_length_m - r.spring_length_m[:, :1]
+    return line, r.susp_velocity_mps, r.tire_load_n, r.static_tire_force_n
 
 
-# a damper and a tyre that cannot pull attach along the spring's line
+# a damper, linear stops and a tyre that cannot pull attach along the spring's line
 CORNERS = (
     Corner(
         "", "spring", "tire", "ks", "cs", static_weight("ms"), corner_responses,

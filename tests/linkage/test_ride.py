@@ -91,3 +91,25 @@ def test_a_slide_joint_with_k_mr2_alone_misses_the_preload():
     assert full / (CAR.spring_rate * ratio**2) == pytest.approx(0.85, abs=0.02)
     got = mujoco_rms(h)
     assert plain[0] / got[0] - 1 > 0.02
+
+
+@pytest.mark.parametrize("template", sorted(FILES))
+def test_the_rest_is_the_design_position(template):
+    """The secant step on the free length puts the rest on the design: the spring at
+    its design length to 1e-8 m, the body and wheel where the file puts them to 1e-6 m
+    (the loops' soft closures aside), from 0.7 mm off on the strut without it."""
+    import mujoco
+
+    from suspga.linkage import mjcf
+
+    h = load(FILES[template])
+    built = ride.build(h, CAR)
+    model, data = built.model, mujoco.MjData(built.model)
+    mujoco.mj_forward(model, data)
+    design = float(data.ten_length[0])
+    data.qpos[:] = built.rest_qpos
+    mujoco.mj_forward(model, data)
+    assert abs(float(data.ten_length[0]) - design) < 1e-8
+    assert abs(float(data.qpos[model.joint("heave").qposadr[0]])) < 1e-6
+    assert abs(float(data.site("wheel_centre").xpos[2] - h.points["wheel_centre"][2])) < 1e-6
+    assert mjcf.closure(data, h) < 1e-6

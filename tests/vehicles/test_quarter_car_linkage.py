@@ -89,10 +89,7 @@ def test_small_motions_are_the_exact_linear_car_of_the_geometry(template, seed, 
         wheel = -got.susp_travel_m
         assert np.abs(wheel).max() < grid[-1]
         lateral = got.wheel_lateral_m - np.interp(wheel, grid, outward)
-        # within 3 um: the car rests a little below the design position (the loops'
-        # soft constraints under the static load: 0.08 mm, the strut's weld 0.8 mm),
-        # where the arms' second order moves the wheel across a little differently
-        assert np.abs(lateral).max() < 3e-6, np.abs(lateral).max()  # m
+        assert np.abs(lateral).max() < 1e-6, np.abs(lateral).max()  # m
         length = got.spring_length_m - want.spring_length_m
         assert np.abs(length).max() < 5e-5  # m: the spring's line, travel x MR
 
@@ -173,13 +170,14 @@ def test_a_hardpoints_key_belongs_to_the_linkage_kind_only(tmp_path):
         config.from_mapping(data)
 
 
-def test_a_nonlinear_damper_acts_along_the_spring_line(tmp_path):
-    """A bilinear damper on the HMMWV corner's spring line (knee 5 mm/s, well inside
-    the motion) against the small-motion car written out by hand and integrated with
-    scipy (DOP853, tight tolerances): the line's extension rate MR (z_b' - z_w'), the
-    damper's force F(v) along it, MR F at the wheel; the r.m.s. body acceleration,
-    travel, tyre load and damper force within 0.5 %, the line's velocity as MuJoCo
-    reads it within 0.5 % of MR times the travel's rate."""
+def test_a_nonlinear_damper_and_stops_act_along_the_spring_line(tmp_path):
+    """A bilinear damper (knee 5 mm/s, well inside the motion) and bump and rebound
+    stops (1 and 1.5 mm along the line) on the HMMWV corner's spring line against the
+    small-motion car written out by hand and integrated with scipy (DOP853, tight
+    tolerances): the line's extension MR (z_b - z_w) and its rate, the damper's and
+    stops' forces F along it, MR F at the wheel; the r.m.s. body acceleration, travel,
+    tyre load, damper force and line velocity within 0.5 %, each stop's engaged time
+    within 2 % and peak force within 1 %."""
     from scipy.integrate import solve_ivp
 
     from suspga.linkage import ride
@@ -189,6 +187,8 @@ def test_a_nonlinear_damper_acts_along_the_spring_line(tmp_path):
     data["vehicle"]["damper"] = {"kind": "bilinear", "bump_low": 6000.0, "bump_high": 2000.0,
                                  "rebound_low": 15000.0, "rebound_high": 5000.0,
                                  "knee": 0.005}  # fmt: skip
+    data["vehicle"]["bump_stop"] = {"clearance": 0.001, "stiffness": 300000.0}  # on the line
+    data["vehicle"]["rebound_stop"] = {"clearance": 0.0015, "stiffness": 200000.0}
     data["design"] = {"ks": [100000, 400000], "bump_low": [2000, 10000]}
     scen = config.from_mapping(data)
     design = {"ks": 200000.0, "bump_low": 6000.0}
@@ -219,8 +219,10 @@ def test_a_nonlinear_damper_acts_along_the_spring_line(tmp_path):
         g, gdot = zg(t)
         line = mr * (x[2] - x[3])  # the line's extension rate
         force = mr * float(fitted.damper_force(np.array([line]))[0])
+        bump, rebound = fitted.stop_force(np.array([mr * (x[0] - x[1])]))
+        stop = mr * float(bump[0] - rebound[0])  # + pushes the line longer
         q = -np.array([[rate, -rate], [-rate, rate + p["kt"]]]) @ x[:2]
-        q += np.array([-force, force]) - np.array([0.0, p["ct"] * x[3]])
+        q += np.array([stop - force, force - stop]) - np.array([0.0, p["ct"] * x[3]])
         q += np.array([0.0, p["kt"] * g + p["ct"] * gdot])
         return np.r_[x[2:], inverse @ q]
 
@@ -234,6 +236,18 @@ def test_a_nonlinear_damper_acts_along_the_spring_line(tmp_path):
     line = mr * (x[2] - x[3])
     damper = fitted.damper_force(line)
     assert np.abs(line).max() > 4 * 0.005  # the knee is crossed
+    extension = mr * (x[0] - x[1])
+    assert extension.min() < -0.002 and extension.max() > 0.0025  # both stops engaged
+    metrics = scen.kind.ride_metrics(got, [p])
+    for stop in ("bump", "rebound"):
+        b, r = fitted.stop_force(extension)
+        engaged = (b if stop == "bump" else r) > 0
+        assert metrics[f"{stop}_stop_time_s"][0] == pytest.approx(
+            np.count_nonzero(engaged) * got.timestep_s, rel=0.02
+        ), stop
+        assert metrics[f"max_{stop}_stop_force"][0] == pytest.approx(
+            np.max(b if stop == "bump" else r), rel=0.01
+        ), stop
     for name, mine, theirs in (
         ("accel", got.body_accel_mps2[0], accel),
         ("travel", got.susp_travel_m[0], x[0] - x[1]),
@@ -244,8 +258,8 @@ def test_a_nonlinear_damper_acts_along_the_spring_line(tmp_path):
         assert rms(mine) == pytest.approx(rms(theirs), rel=0.005), name
 
 
-def test_a_linkage_corner_takes_a_damper_and_a_tyre_section_only(tmp_path):
-    for section in ({"bump_stop": {"clearance": 0.04, "stiffness": 3e5}},
+def test_a_linkage_corner_refuses_what_its_line_does_not_carry(tmp_path):
+    for section in ({"bump_stop": {"clearance": 0.04, "table": "stop.csv"}},
                     {"spring": {"kind": "progressive", "k2": 1e5, "k3": 0.0}},
                     {"damper": {"kind": "bilinear", "motion_ratio": 0.5}},
                     {"control": {"law": "skyhook"}}):  # fmt: skip

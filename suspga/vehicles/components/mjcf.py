@@ -110,7 +110,11 @@ def add_to_spec(spec: Any, corner: Corner, chosen: CornerSpec, values: Mapping[s
             continue
         if getattr(chosen, f"{stop}_table") is None:
             tendon = spec.add_tendon(name=names[f"{stop}_stop"])
-            tendon.wrap_joint(corner.joint, corner.sign)  # its length: the extension
+            if corner.line:  # its length: the spring line's
+                for site in corner.line:
+                    tendon.wrap_site(site)
+            else:
+                tendon.wrap_joint(corner.joint, corner.sign)  # its length: the extension
             tendon.springlength = [-BAND_M, BAND_M]  # placed per design (:func:`write`)
             continue
         ride = _ride(corner, fitted, values, None)
@@ -158,9 +162,11 @@ def write(
             a = model.actuator(f"{names['damper']}{i}").id
             model.actuator_biasprm[a, :3] = [b0, 0.0, b2]
             model.actuator_forcerange[a] = [lo, hi]
-    if corner.line:  # a damper and the tyre only (``config.components``)
+    if corner.line:  # a damper, linear stops and the tyre (``config.components``)
         if curve is not None:
             model.tendon_damping[model.tendon(prefix + corner.joint).id] = 0.0
+        if chosen.bump_stop or chosen.rebound_stop:
+            _line_stops(model, corner, chosen, fitted.values, prefix)
         return
     joint = model.joint(prefix + corner.joint)
     if curve is not None:
@@ -202,6 +208,28 @@ def write(
             t = model.tendon(names["rebound_stop"]).id
             model.tendon_lengthspring[t] = [-BAND_M, ride + v["rebound_stop_clearance"]]
             model.tendon_stiffness[t] = v["rebound_stop_stiffness"]
+
+
+def _line_stops(
+    model: Any, corner: Corner, chosen: CornerSpec, v: Mapping[str, float], prefix: str
+) -> None:
+    """A linkage corner's stops: each a spring on a tendon along the spring's line,
+    its dead band's edge the clearance (m along the line) from the line's length at
+    the design position (the corner's rest, ``linkage.ride.rest``)."""
+    import mujoco
+
+    names = _names(corner, prefix)
+    data = mujoco.MjData(model)
+    mujoco.mj_fwdPosition(model, data)  # at qpos0, the design position
+    ride = float(data.ten_length[model.tendon(prefix + corner.joint).id])
+    if chosen.bump_stop:
+        t = model.tendon(names["bump_stop"]).id
+        model.tendon_lengthspring[t] = [ride - v["bump_stop_clearance"], BAND_M]
+        model.tendon_stiffness[t] = v["bump_stop_stiffness"]
+    if chosen.rebound_stop:
+        t = model.tendon(names["rebound_stop"]).id
+        model.tendon_lengthspring[t] = [-BAND_M, ride + v["rebound_stop_clearance"]]
+        model.tendon_stiffness[t] = v["rebound_stop_stiffness"]
 
 
 def _ride(corner: Corner, fitted: Fitted, values: Mapping[str, float], ref: float | None) -> float:
