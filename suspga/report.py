@@ -283,8 +283,8 @@ def response_figure(record: RunRecord, plot: Plot, path: Path) -> None:
     ax.set_ylabel(f"{first.label} ({first.unit})" if len(plot.signals) == 1 else f"({first.unit})")
     sign = " (+ = extension)" if plot.x else ""
     ax.set_title(f"{record.scenario_name}: {plot.title}{sign}")
-    # beside the axes, never over a trace
-    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
+    # under the axes, never over a trace, and the axes keep the figure's width
+    fig.legend(loc="outside lower center", fontsize=8)
     save_figure(fig, path)
 
 

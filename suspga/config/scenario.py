@@ -23,7 +23,6 @@ from suspga.roads.two_track import track_of
 from suspga.vehicles import KINDS
 from suspga.vehicles.base import Kind
 from suspga.vehicles.components import CornerSpec, compose
-from suspga.vehicles.quarter_car_linkage import with_hardpoints
 
 MAX_POPULATION = 100_000
 MAX_GENERATIONS = 100_000
@@ -151,7 +150,7 @@ class Scenario:
         """The vehicle kind (its MJCF's declaration, read once when loading), with the
         scenario's nonlinear components (``vehicles.components.compose``)."""
         kind = control.compose(compose(KINDS[self.kind_name], self.components), self.controls)
-        return kind if self.hardpoints is None else with_hardpoints(kind, self.hardpoints)
+        return kind if self.hardpoints is None else kind.geometry(kind, self.hardpoints)
 
     def at_speed(self, speed_mps: float) -> Scenario:
         """The same study driven at one speed only."""

@@ -18,6 +18,7 @@ height change (m, + extension), as the slide-joint quarter car's.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import mujoco
@@ -33,6 +34,7 @@ LINK_MASS_KG = 0.5  # each arm (the tie rod, strut rod and tube half of it)
 DRAG = 0.0  # joint damping of the linkage's joints: none (the damper is the strut's)
 BASE_MJCF = "quarter_car_linkage/quarter_car_linkage.xml"  # under mjcf/
 REST_ITERATIONS = 6  # Newton's, for each trial rest (it converges in three)
+REST_STEP_M = 1e-4  # the rest's finite differences (it is affine to ~1e-9 m over this)
 POINT_SITE = "hp_"  # a hardpoint's site and sensor: hp_<point>
 FULLPHYSICS = mujoco.mjtState.mjSTATE_FULLPHYSICS
 
@@ -116,82 +118,123 @@ def spec_of(h: Hardpoints) -> mujoco.MjSpec:
     return spec
 
 
-def attach(spec: mujoco.MjSpec, h: Hardpoints) -> None:
-    """Adds the corner of ``h`` under the spec's ``body`` (its frame the hardpoints'):
-    arms, upright (with a sphere of the wheel's mass at the wheel centre), tie rod or
-    strut, their loop closures at the settings that close them (``mjcf``), the sites
-    the MJCF names, a site and a ``framepos`` sensor ``hp_<point>`` on the body that
-    carries each hardpoint, and ``tyre_ref`` under the wheel centre."""
-    body = spec.body("body")
-    mjcf.add_corner(spec, h, body, rig=False, damping=DRAG, mass_kg=LINK_MASS_KG)
+def attach(spec: mujoco.MjSpec, h: Hardpoints, prefix: str = "") -> None:
+    """Adds the corner of ``h``: arms, upright (with a sphere of the wheel's mass at the
+    wheel centre), tie rod or strut, their loop closures at the settings that close
+    them (``mjcf``), the sites the MJCF names, a site ``hp_<point>`` on the body that
+    carries each hardpoint, and ``tyre_ref`` under the wheel centre. Without
+    ``prefix``: under the spec's ``body``, its frame the hardpoints', with a
+    ``framepos`` sensor on each ``hp_<point>`` (the replay's arms). With one
+    (``front_``): under the spec's ``<prefix>mount``, the wheel centre at the mount's
+    x and height, every name the corner adds prefixed (MjSpec ``attach_body``), no
+    point sensors (recorded every step, they would outweigh the run's responses)."""
+    p = h.points
+    if not prefix:
+        _corner(spec, h, spec.body("body"), "body", sensors=True)
+        spec.site("tyre_ref").pos = p["wheel_centre"]
+        return
+    child = mujoco.MjSpec()
+    carrier = child.worldbody.add_body(name="corner")
+    _corner(child, h, carrier, "corner", sensors=False)
+    mount = spec.body(prefix + "mount")
+    centre = p["wheel_centre"]
+    frame = mount.add_frame(pos=[-centre[0], 0.0, -centre[2]])
+    frame.attach_body(carrier, prefix, "")
+    spec.site(prefix + "tyre_ref").pos = [mount.pos[0], centre[1], 0.0]
+
+
+def _corner(
+    spec: mujoco.MjSpec, h: Hardpoints, chassis, chassis_name: str, *, sensors: bool
+) -> None:
+    """The corner's bodies and sites under ``chassis`` (named ``chassis_name``), and
+    with ``sensors`` each hardpoint's sensor."""
+    mjcf.add_corner(spec, h, chassis, rig=False, damping=DRAG, mass_kg=LINK_MASS_KG)
     p = h.points
     upright = spec.body("upright")
     upright.add_geom(type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[0.05, 0, 0],
                      pos=p["wheel_centre"] - p["lower_arm_upright"],
                      mass=LinkageCar.unsprung_mass - LINK_MASS_KG)  # fmt: skip
     for name, point in p.items():
-        carrier, origin = mjcf.CARRIED.get(name, ("body", None))
+        carrier, origin = mjcf.CARRIED.get(name, (chassis_name, None))
         at = point if origin is None else point - p[origin]
         spec.body(carrier).add_site(name=POINT_SITE + name, pos=at)
-        spec.add_sensor(name=POINT_SITE + name, type=mujoco.mjtSensor.mjSENS_FRAMEPOS,
-                        objtype=mujoco.mjtObj.mjOBJ_SITE, objname=POINT_SITE + name)  # fmt: skip
-    spec.site("tyre_ref").pos = p["wheel_centre"]
+        if sensors:
+            spec.add_sensor(
+                name=POINT_SITE + name, type=mujoco.mjtSensor.mjSENS_FRAMEPOS,
+                objtype=mujoco.mjtObj.mjOBJ_SITE, objname=POINT_SITE + name,
+            )  # fmt: skip
 
 
 def rest(model: mujoco.MjModel, prefix: str = "") -> None:
-    """Places a design's rest at its design position, in place: ``tyre_ref`` raised
-    above the wheel centre by the static load over kt (the tyre carries the car there
-    with the road at the datum and no control), and the spring's free length that
-    holds the arms there (:func:`_free_length`, then a secant step on the rest's
-    spring length: two trial rests by Newton's method)."""
+    """A quarter car's rest at its design position (:func:`rest_at_design`), its
+    names prefixed ``prefix`` (a packed copy's)."""
+    rest_at_design(model, prefix, ("heave",), ("",))
+
+
+def rest_at_design(
+    model: mujoco.MjModel, prefix: str, body_joints: Sequence[str], corners: Sequence[str]
+) -> None:
+    """Places a design's rest at its design position, in place: each corner's
+    ``tyre_ref`` raised above its wheel centre by its static load over kt (so that the
+    tyres carry the car there with the road at the datum and no control) and its
+    spring's free length that holds the arms there.
+
+    At the design position every acceleration of the body's joints (``body_joints``)
+    and of each corner's lower arm is affine in the tyre references' heights and the
+    springs' free lengths: one linear solve, exact for rigid loops. The loops' soft
+    closures then leave the rest a little off the design (the strut's spring by
+    0.7 mm): one Newton step on the references and free lengths, over trial rests
+    (``sim.equilibrium``) for a finite-difference Jacobian, puts the body's joints
+    and the springs back on the design, to ~1e-8 m.
+
+    Args:
+        model: the compiled model, its parameters written; changed in place.
+        prefix: the names' prefix (a packed copy's).
+        body_joints: the body's joints (``heave``, ``pitch``).
+        corners: each corner's prefix after ``prefix`` (``""`` or ``front_``, ``rear_``).
+    """
+    names = [prefix + c for c in corners]
+    n = len(names)
     data = mujoco.MjData(model)
-    mujoco.mj_kinematics(model, data)
-    weight = float(model.body_subtreemass[model.body(prefix + "body").id] * -model.opt.gravity[2])
-    tyre = model.actuator(prefix + "tire").id
-    kt = -float(model.actuator_biasprm[tyre, 1])
-    centre = float(data.site(prefix + "wheel_centre").xpos[2])
-    model.site_pos[model.site(prefix + "tyre_ref").id, 2] = centre + weight / kt
-    spring = model.tendon(prefix + "spring").id
-    free = _free_length(model, data, prefix)
-    mujoco.mj_forward(model, data)  # at the design position (qpos0)
-    design = float(data.ten_length[spring])
-
-    def short(length: float) -> float:
-        """How much longer the spring is at rest than at design, for a free length."""
-        model.tendon_lengthspring[spring] = length
-        eq = static_equilibrium(model, data, max_iter=REST_ITERATIONS)
-        mujoco.mj_setState(model, data, eq.state, FULLPHYSICS)
-        mujoco.mj_fwdPosition(model, data)
-        return float(data.ten_length[spring]) - design
-
-    # the loops' soft closures leave the rest a little off the design (the strut's by
-    # 0.7 mm of spring): a secant step on the free length puts it back (to ~1e-8 m)
-    g0 = short(free)
-    g1 = short(free - g0)
-    if g1 != g0:
-        free = free - g0 - g1 * (-g0) / (g1 - g0)
-    model.tendon_lengthspring[spring] = free
-
-
-def _free_length(model: mujoco.MjModel, data: mujoco.MjData, prefix: str) -> float:
-    """The spring's free length (m) that holds the design position at rest: the lower
-    arm's angular acceleration there (the mechanism's one freedom relative to the
-    body) is affine in it."""
-    arm = model.joint(prefix + "lower_arm_joint").dofadr[0]
-    spring = model.tendon(prefix + "spring").id
+    refs = [model.site(c + "tyre_ref").id for c in names]
+    springs = [model.tendon(c + "spring").id for c in names]
+    dofs = [model.joint(prefix + j).dofadr[0] for j in body_joints]
+    dofs += [model.joint(c + "lower_arm_joint").dofadr[0] for c in names]
     data.qpos[:] = model.qpos0
     data.qvel[:] = 0.0
     data.ctrl[:] = 0.0
-
-    def acceleration(free: float) -> float:
-        model.tendon_lengthspring[spring] = free
-        mujoco.mj_forward(model, data)
-        return float(data.qacc[arm])
-
     mujoco.mj_forward(model, data)
-    design = float(data.ten_length[spring])
-    a0, a1 = acceleration(design), acceleration(design + 0.01)
-    return design - a0 * 0.01 / (a1 - a0)
+    design = data.ten_length[springs].copy()
+    guess = np.r_[[data.site(c + "wheel_centre").xpos[2] for c in names], design]
+
+    def place(u: np.ndarray) -> None:
+        model.site_pos[refs, 2] = u[:n]
+        model.tendon_lengthspring[springs] = u[n:, None]
+
+    def residual(u: np.ndarray) -> np.ndarray:
+        place(u)
+        mujoco.mj_forward(model, data)
+        return data.qacc[dofs].copy()
+
+    r0 = residual(guess)
+    step = 0.01
+    jac = np.column_stack([(residual(guess + step * e) - r0) / step for e in np.eye(2 * n)])
+    u = guess - np.linalg.solve(jac, r0)
+
+    joints = [model.joint(prefix + j).qposadr[0] for j in body_joints]
+
+    def off(v: np.ndarray) -> np.ndarray:
+        """How far the rest is from the design (the body's joints, then how much
+        longer each spring is), for tyre references and free lengths ``v``."""
+        place(v)
+        eq = static_equilibrium(model, data, max_iter=REST_ITERATIONS)
+        mujoco.mj_setState(model, data, eq.state, FULLPHYSICS)
+        mujoco.mj_fwdPosition(model, data)
+        return np.r_[data.qpos[joints] - model.qpos0[joints], data.ten_length[springs] - design]
+
+    g0 = off(u)
+    jac = np.column_stack([(off(u + REST_STEP_M * e) - g0) / REST_STEP_M for e in np.eye(2 * n)])
+    place(u - np.linalg.solve(jac, g0))
 
 
 def build(h: Hardpoints, car: LinkageCar) -> Built:

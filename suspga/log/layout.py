@@ -120,7 +120,7 @@ REPLAY = {
 }
 
 
-# a linkage corner's ride: closer, from ahead of the wheel and a little outboard, so
+# a linkage quarter car's ride: closer, from ahead of the wheel and a little outboard, so
 # that the arms, upright and tie rod are seen swinging between the body and the wheel
 LINKAGE_REPLAY = {
     **REPLAY,
@@ -296,7 +296,7 @@ def build_layout(
     }
     return {
         "configById": {
-            "3D!replay": LINKAGE_REPLAY if kind.linkage else REPLAY,
+            "3D!replay": LINKAGE_REPLAY if kind.linkage and kind.corner_mounts == ("",) else REPLAY,
             **progress,
             **responses,
             "Tab!responses": tab_panel,

@@ -196,17 +196,18 @@ def motion_ratio(h: Hardpoints, step_m: float = 1e-3) -> tuple[float, float]:
     return -(up - down) / (2 * step_m), -(up - 2 * mid + down) / step_m**2
 
 
-def gradients(h: Hardpoints, step_m: float = 1e-3) -> tuple[float, float, float]:
+def gradients(h: Hardpoints, step_m: float = 1e-3) -> tuple[float, float, float, float]:
     """The wheel's small-motion kinematics at design per unit of its travel z (m, +
-    up): camber (deg/m, + top outward), the wheel centre's outward move (m/m) and the
-    spring's length (m/m, = -MR), central differences of the solved poses by
-    ``step_m``."""
+    up): camber (deg/m, + top outward), the wheel centre's outward move (m/m), the
+    spring's length (m/m, = -MR) and the wheel centre's forward move (m/m), central
+    differences of the solved poses by ``step_m``."""
     x0 = solve(h, 0.0)[1]
     down, up = (solve(h, z, x0)[0] for z in (-step_m, step_m))
     camber = [angles(h, pose)[0] for pose in (down, up)]
     outward = [h.side * axes(h, pose)[0][1] for pose in (down, up)]
     length = [spring_length(h, pose) for pose in (down, up)]
-    return tuple(float((b - a) / (2 * step_m)) for a, b in (camber, outward, length))
+    forward = [axes(h, pose)[0][0] for pose in (down, up)]
+    return tuple(float((b - a) / (2 * step_m)) for a, b in (camber, outward, length, forward))
 
 
 def wheel_rate(h: Hardpoints, spring_rate: float, preload_n: float) -> float:

@@ -23,6 +23,7 @@ MODULES = (
     "quarter_car_seat",
     "full_car",
     "quarter_car_linkage",
+    "half_car_linkage",
 )  # the registering line
 
 KINDS: dict[str, Kind] = {

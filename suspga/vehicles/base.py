@@ -415,8 +415,13 @@ class Kind:
             ``control.ControlSpec``); empty: passive (``control.compose`` fills it).
         max_timestep_s: the largest simulation step the kind's MJCF holds together
             at (a linkage's loop closures), s, and a scenario's default; None: any.
-        linkage: its corner is a linkage built from the scenario's
+        linkage: its corners are linkages built from the scenario's
             ``vehicle.hardpoints`` file (``suspga.linkage``).
+        corner_mounts: a linkage kind's corners' name prefixes (``linkage.ride.attach``:
+            ``""`` under the MJCF's ``body``, ``front_`` under its ``front_mount``).
+        geometry: a linkage kind's (kind, hardpoints) -> the kind completed with the
+            corner's geometry (its exact reference, its frequencies), as a scenario's
+            ``kind`` composes it; None: not a linkage kind.
     """
 
     name: str
@@ -447,6 +452,8 @@ class Kind:
     controls: tuple[tuple[str, Any], ...] = ()
     max_timestep_s: float | None = None
     linkage: bool = False
+    corner_mounts: tuple[str, ...] = ("",)
+    geometry: Callable[[Kind, Any], Kind] | None = None
 
     def fitted(self) -> tuple[tuple[Any, Any], ...]:
         """The corners that carry nonlinear components, with their choice: ((

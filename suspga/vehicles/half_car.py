@@ -204,17 +204,26 @@ def one_design(
     )
 
 
+def body_fields(r: Readout) -> dict[str, np.ndarray]:
+    """The body's responses from the chassis's sensors (``cg_pos``, ``cg_vel``,
+    ``pitch_angle``, ``pitch_rate``, ``seat_vel``): heave, pitch, their accelerations
+    and the seat's, (n, nstep) each, with the sample times."""
+    return {
+        "time_s": r.time_s,
+        "timestep_s": r.timestep_s,
+        "heave_m": r.change("cg_pos", 2),
+        "pitch_rad": r.change("pitch_angle"),
+        "heave_accel_mps2": r.rate("cg_vel", 2),
+        "pitch_accel_radps2": r.rate("pitch_rate", 1),
+        "seat_accel_mps2": r.rate("seat_vel", 2),
+    }
+
+
 def extract(r: Readout) -> HalfCarResponses:
     """Responses from the MJCF's sensors."""
     static = r.static_force_n
     return HalfCarResponses(
-        time_s=r.time_s,
-        timestep_s=r.timestep_s,
-        heave_m=r.change("cg_pos", 2),
-        pitch_rad=r.change("pitch_angle"),
-        heave_accel_mps2=r.rate("cg_vel", 2),
-        pitch_accel_radps2=r.rate("pitch_rate", 1),
-        seat_accel_mps2=r.rate("seat_vel", 2),
+        **body_fields(r),
         front_wheel_disp_m=r.change("front_wheel_pos", 2),
         rear_wheel_disp_m=r.change("rear_wheel_pos", 2),
         # the joint coordinate is the wheel relative to the body: travel is minus it

@@ -323,7 +323,7 @@ def exact_with(
     t = road.time_s
     u = np.column_stack([road.elevation_m, road.velocity_mps])
     ratio, _ = linkage.motion_ratio(h)
-    camber_gain, outward, _ = linkage.gradients(h)
+    camber_gain, outward, _, _ = linkage.gradients(h)
     rows, static = [], []
     for p in params:
         car = ride.LinkageCar(
@@ -364,7 +364,7 @@ def _spring_ends(built) -> np.ndarray:
 _RATIOS: dict[int, tuple[object, tuple[float, float]]] = {}  # id -> (hardpoints, MR, dMR/dz)
 
 
-def _ratio(h) -> tuple[float, float]:
+def ratio_of(h) -> tuple[float, float]:
     """The geometric reference's motion ratio and its rate at design (solved once per
     hardpoints object: a scenario's kind is composed on every use)."""
     from suspga.reference import linkage
@@ -378,7 +378,7 @@ def with_hardpoints(kind: Kind, h) -> Kind:
     """The kind completed with a corner's geometry (``linkage.hardpoints.Hardpoints``):
     its point sensors, its body frequency and stability model on the wheel rate at
     design, its exact small-motion reference and its replay's linkage."""
-    ratio = _ratio(h)
+    ratio = ratio_of(h)
     points = tuple(POINT_SENSOR + n for n in h.points)
 
     base = kind.ride_metrics  # with a scenario's components' metrics, if any
@@ -434,6 +434,7 @@ KIND = Kind(
     max_pack=1,
     max_timestep_s=MAX_TIMESTEP_S,
     linkage=True,
+    geometry=with_hardpoints,
 )
 
 

@@ -25,8 +25,8 @@ def test_shipped_scenario_agrees_with_the_exact_reference(path):
     )
     if scen.kind.components:  # its events lie further down its (short) road: all of it
         short = scen
-    if scen.kind.linkage:  # exact for small motions: 1 mm at 2 Hz
-        short = dataclasses.replace(short, road=SineRoad(4.0, 0.001, 16.0))
+    if scen.kind.linkage:  # exact for small motions: 0.5 mm at 2 Hz (the camber's second
+        short = dataclasses.replace(short, road=SineRoad(4.0, 0.0005, 16.0))  # order < 0.4 %)
     if scen.kind.controls:  # a sampled law: its exact reference between samples
         worst = _worst_against_controlled(short)
     else:
@@ -35,7 +35,7 @@ def test_shipped_scenario_agrees_with_the_exact_reference(path):
         # a point follower on a sampled road has no converged jerk peak (docs/design.md)
         worst.pop("max_abs_body_jerk", None)
     if scen.kind.linkage:  # second order at design: held sample by sample to the
-        worst.pop("max_abs_wheel_lateral_m")  # geometric solve instead (its kind's tests)
+        worst.pop("max_abs_wheel_lateral_m", None)  # geometric solve instead (its tests)
     bad = {k: v for k, v in worst.items() if v > 0.005}
     assert not bad, f"relative errors above 0.5 %: {bad}"
 

@@ -106,6 +106,6 @@ def test_each_kinds_responses_start_at_rest_at_equilibrium(kind):
     moving = {k: v for k, v in metrics.items() if not from_parameters(k) and k != "objective"}
     limit = 1e-9
     if kind.linkage:  # at rest to the solver's 1e-11 m/s^2 (its jerk to 1e-7 m/s^3), not 0
-        del moving["crest_factor"]  # a ratio of nothing to nothing
+        moving.pop("crest_factor", None)  # a ratio of nothing to nothing
         limit = 1e-6
     assert max(abs(v) for v in moving.values() if np.isfinite(v)) < limit, moving
