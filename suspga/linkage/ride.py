@@ -121,21 +121,20 @@ def spec_of(h: Hardpoints) -> mujoco.MjSpec:
 def attach(spec: mujoco.MjSpec, h: Hardpoints, prefix: str = "") -> None:
     """Adds the corner of ``h``: arms, upright (with a sphere of the wheel's mass at the
     wheel centre), tie rod or strut, their loop closures at the settings that close
-    them (``mjcf``), the sites the MJCF names, a site ``hp_<point>`` on the body that
-    carries each hardpoint, and ``tyre_ref`` under the wheel centre. Without
-    ``prefix``: under the spec's ``body``, its frame the hardpoints', with a
-    ``framepos`` sensor on each ``hp_<point>`` (the replay's arms). With one
-    (``front_``): under the spec's ``<prefix>mount``, the wheel centre at the mount's
-    x and height, every name the corner adds prefixed (MjSpec ``attach_body``), no
-    point sensors (recorded every step, they would outweigh the run's responses)."""
+    them (``mjcf``), the sites the MJCF names, a site and a ``framepos`` sensor
+    ``hp_<point>`` on the body that carries each hardpoint (the replay's arms), and
+    ``tyre_ref`` under the wheel centre. Without ``prefix``: under the spec's
+    ``body``, its frame the hardpoints'. With one (``front_``): under the spec's
+    ``<prefix>mount``, the wheel centre at the mount's x and height, every name the
+    corner adds prefixed (MjSpec ``attach_body``)."""
     p = h.points
     if not prefix:
-        _corner(spec, h, spec.body("body"), "body", sensors=True)
+        _corner(spec, h, spec.body("body"), "body")
         spec.site("tyre_ref").pos = p["wheel_centre"]
         return
     child = mujoco.MjSpec()
     carrier = child.worldbody.add_body(name="corner")
-    _corner(child, h, carrier, "corner", sensors=False)
+    _corner(child, h, carrier, "corner")
     mount = spec.body(prefix + "mount")
     centre = p["wheel_centre"]
     frame = mount.add_frame(pos=[-centre[0], 0.0, -centre[2]])
@@ -143,11 +142,9 @@ def attach(spec: mujoco.MjSpec, h: Hardpoints, prefix: str = "") -> None:
     spec.site(prefix + "tyre_ref").pos = [mount.pos[0], centre[1], 0.0]
 
 
-def _corner(
-    spec: mujoco.MjSpec, h: Hardpoints, chassis, chassis_name: str, *, sensors: bool
-) -> None:
-    """The corner's bodies and sites under ``chassis`` (named ``chassis_name``), and
-    with ``sensors`` each hardpoint's sensor."""
+def _corner(spec: mujoco.MjSpec, h: Hardpoints, chassis, chassis_name: str) -> None:
+    """The corner's bodies, sites and point sensors under ``chassis`` (named
+    ``chassis_name``)."""
     mjcf.add_corner(spec, h, chassis, rig=False, damping=DRAG, mass_kg=LINK_MASS_KG)
     p = h.points
     upright = spec.body("upright")
@@ -158,11 +155,8 @@ def _corner(
         carrier, origin = mjcf.CARRIED.get(name, (chassis_name, None))
         at = point if origin is None else point - p[origin]
         spec.body(carrier).add_site(name=POINT_SITE + name, pos=at)
-        if sensors:
-            spec.add_sensor(
-                name=POINT_SITE + name, type=mujoco.mjtSensor.mjSENS_FRAMEPOS,
-                objtype=mujoco.mjtObj.mjOBJ_SITE, objname=POINT_SITE + name,
-            )  # fmt: skip
+        spec.add_sensor(name=POINT_SITE + name, type=mujoco.mjtSensor.mjSENS_FRAMEPOS,
+                        objtype=mujoco.mjtObj.mjOBJ_SITE, objname=POINT_SITE + name)  # fmt: skip
 
 
 def rest(model: mujoco.MjModel, prefix: str = "") -> None:

@@ -120,6 +120,23 @@ REPLAY = {
 }
 
 
+# a half car on linkage corners: the front corner from ahead and a little outboard,
+# following its wheel (the body's frame is at the CG, between the axles), so that its
+# arms, upright and tie rod are seen swinging between the body and the wheel
+LINKAGE_PAIR_REPLAY = {
+    **REPLAY,
+    "foxglovePanelTitle": "3D replay of the design (the front corner from ahead, following it)",
+    "followTf": "front_wheel",
+    "cameraState": {
+        "distance": 2.8,
+        "perspective": True,
+        "phi": 72,
+        "thetaOffset": 110,
+        "targetOffset": [0, -0.1, 0.05],
+    },
+}
+
+
 # a linkage quarter car's ride: closer, from ahead of the wheel and a little outboard, so
 # that the arms, upright and tie rod are seen swinging between the body and the wheel
 LINKAGE_REPLAY = {
@@ -133,6 +150,13 @@ LINKAGE_REPLAY = {
         "targetOffset": [0, 0.4, -0.25],
     },
 }
+
+
+def _replay(kind: Kind) -> dict:
+    """The 3D panel for a kind: a linkage corner's closer views, else the car's."""
+    if not kind.linkage:
+        return REPLAY
+    return LINKAGE_REPLAY if kind.corner_mounts == ("",) else LINKAGE_PAIR_REPLAY
 
 
 def _progress(algorithm: str, objectives: Sequence[str]) -> dict[str, dict]:
@@ -296,7 +320,7 @@ def build_layout(
     }
     return {
         "configById": {
-            "3D!replay": LINKAGE_REPLAY if kind.linkage and kind.corner_mounts == ("",) else REPLAY,
+            "3D!replay": _replay(kind),
             **progress,
             **responses,
             "Tab!responses": tab_panel,

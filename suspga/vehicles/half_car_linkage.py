@@ -27,12 +27,15 @@ import numpy as np
 
 from suspga.ride import statistics as st
 from suspga.vehicles import half_car
+from suspga.vehicles import quarter_car_linkage as qcl
 from suspga.vehicles.base import (
     GRAVITY_MPS2,
+    WHEEL_RADIUS_M,
     Kind,
     Parameter,
     Plot,
     Readout,
+    Rig,
     Signal,
     Tyre,
     actuator_bias,
@@ -47,6 +50,9 @@ from suspga.vehicles.base import (
 from suspga.vehicles.components import Corner, sensor_fields
 
 AXLES = ("front", "rear")
+BODY_CLEARANCE_M = 0.1  # the drawn body's underside over the highest chassis pivot
+BODY_SLAB_M = 0.1  # the drawn body's thickness
+BODY_OVERHANG_M = 0.3  # how far the drawn body reaches past each axle
 MAX_TIMESTEP_S = 0.0002  # the loops close to 1e-7 m at this step (docs/linkage.md)
 
 
@@ -91,23 +97,30 @@ METRICS: dict[str, str] = {
 class HalfCarLinkageResponses(half_car.HalfCarResponses):
     """The half car's responses (``half_car.HalfCarResponses``), with each axle's
     camber change from rest (deg, SAE J670: + top outward) and spring length (m),
-    (n, nstep) each (None: not recorded)."""
+    (n, nstep) each, and its hardpoints where the car carries them (n, nframe,
+    npoint, 3; world frame, m; ``quarter_car_linkage.points_of``) in ``point_names``
+    order, for the replay (None: not recorded)."""
 
     front_camber_deg: np.ndarray | None = None
     rear_camber_deg: np.ndarray | None = None
     front_spring_length_m: np.ndarray | None = None
     rear_spring_length_m: np.ndarray | None = None
+    front_points_m: np.ndarray | None = None
+    rear_points_m: np.ndarray | None = None
+    point_names: tuple[str, ...] = ()
 
 
 def extract(r: Readout) -> HalfCarLinkageResponses:
     """Responses from the MJCF's sensors (``cg_pos``, ``cg_vel``, ``pitch_angle``,
     ``pitch_rate``, ``seat_vel``; per axle ``<axle>_axle_pos``, ``<axle>_wheel_pos``,
-    ``<axle>_spin_pos``, ``<axle>_spring_length``, ``<axle>_tire_force``)."""
+    ``<axle>_spin_pos``, ``<axle>_spring_length``, ``<axle>_tire_force`` and
+    ``<axle>_hp_<point>``)."""
     from suspga.linkage.kinematics import camber_of  # (suspga.linkage loads this package)
 
     static = r.static_force_n
     fields = {}
     for i, axle in enumerate(AXLES):
+        fields[f"{axle}_points_m"], fields["point_names"] = qcl.points_of(r, f"{axle}_")
         wheel = r.change(f"{axle}_wheel_pos", 2)
         spin = np.stack(
             [r.value(f"{axle}_spin_pos", a) - r.value(f"{axle}_wheel_pos", a) for a in range(3)]
@@ -359,9 +372,8 @@ def with_hardpoints(kind: Kind, h) -> Kind:
     """The kind completed with a corner's geometry (``linkage.hardpoints.Hardpoints``):
     its body modes and stability model on the wheel rates at design, its exact
     small-motion reference."""
-    from suspga.vehicles.quarter_car_linkage import ratio_of
-
-    ratio = ratio_of(h)
+    ratio = qcl.ratio_of(h)
+    points = tuple(f"{axle}_{qcl.POINT_SENSOR}{n}" for axle in AXLES for n in h.points)
     base = kind.ride_metrics
 
     def metrics(responses, params, *, body_freq: str = "spring"):
@@ -369,10 +381,46 @@ def with_hardpoints(kind: Kind, h) -> Kind:
 
     return dataclasses.replace(
         kind,
+        sensors=(*kind.sensors, *points),
         ride_metrics=metrics,
         matrices=lambda p: half_car.matrices(at_wheel(p, ratio)),
         exact=lambda params, road_behind: exact_with(h, params, road_behind),
+        rig=lambda r, i, p, x: rig(r, i, p, x, template=h.template),
     )
+
+
+def rig(
+    responses: HalfCarLinkageResponses,
+    index: int,
+    params: Mapping[str, float],
+    x_m: np.ndarray,
+    *,
+    template: str = "",
+) -> Rig:
+    """The replay: the half car's body heaving and pitching over its two wheels (front
+    at x, ``half_car.rig``), each wheel's arms, upright, tie rod (or strut) and spring
+    drawn as lines between the hardpoints where the car carries them, the body over the
+    chassis's pivots."""
+    r = responses
+    drawn = half_car.rig(r, index, params, x_m)
+    if r.front_points_m is None or not template:
+        return drawn
+    links: tuple = ()
+    tops = []
+    for axle, offset in (("front", 0.0), ("rear", -(params["a"] + params["b"]))):
+        frames = getattr(r, f"{axle}_points_m")[index]
+        more, inboard, top = qcl.corner_links(
+            frames, r.point_names, template, x_m + offset, r.timestep_s, f"{axle}_"
+        )
+        links += more
+        tops.append(top)
+    # a slab over the chassis pivots (its underside just over the highest one, clear of
+    # the wheels), short of the wheels' fronts: the corners seen under it
+    bottom = max(max(tops), WHEEL_RADIUS_M) + BODY_CLEARANCE_M
+    _, width, _ = drawn.boxes[0].size
+    size = (params["a"] + params["b"] + 2 * BODY_OVERHANG_M, width, BODY_SLAB_M)
+    body = dataclasses.replace(drawn.boxes[0], y=inboard, bottom=bottom, size=size)
+    return dataclasses.replace(drawn, boxes=(body,), springs=(), links=links)
 
 
 def _rest(model, prefix: str) -> None:

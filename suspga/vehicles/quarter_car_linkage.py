@@ -134,17 +134,7 @@ def extract(r: Readout) -> LinkageCarResponses:
     spin = np.stack([r.value("spin_pos", a) - r.value("wheel_pos", a) for a in range(3)])
     side = np.sign(spin[1][:, :1])  # the spin site sits outward of the wheel centre
     camber = _camber(spin, side)
-    names = tuple(s[len(POINT_SENSOR) :] for s in r.slices if s.startswith(POINT_SENSOR))
-    every = _every(r.timestep_s)
-    points = None
-    if names:
-        points = np.stack(
-            [
-                np.stack([r.value(POINT_SENSOR + n, a)[:, ::every] for a in range(3)], axis=-1)
-                for n in names
-            ],
-            axis=2,
-        )
+    points, names = points_of(r)
     return LinkageCarResponses(
         time_s=r.time_s,
         timestep_s=r.timestep_s,
@@ -162,6 +152,54 @@ def extract(r: Readout) -> LinkageCarResponses:
         point_names=names,
         **sensor_fields(r, CORNERS),
     )
+
+
+def points_of(r: Readout, prefix: str = "") -> tuple[np.ndarray | None, tuple[str, ...]]:
+    """The hardpoints where the car carries them (world frame, m), (n, nframe, npoint,
+    3) at :data:`POINTS_DRAWN_HZ`, from the sensors ``<prefix>hp_<point>``, and their
+    names; (None, ()) without them."""
+    head = prefix + POINT_SENSOR
+    names = tuple(s[len(head) :] for s in r.slices if s.startswith(head))
+    if not names:
+        return None, ()
+    every = _every(r.timestep_s)
+    return np.stack(
+        [np.stack([r.value(head + n, a)[:, ::every] for a in range(3)], axis=-1) for n in names],
+        axis=2,
+    ), names
+
+
+def corner_links(
+    frames: np.ndarray,
+    names: Sequence[str],
+    template: str,
+    x_m: np.ndarray,
+    timestep_s: float,
+    prefix: str = "",
+) -> tuple[tuple[Link, ...], float, float]:
+    """One corner's arms, upright, tie rod (or strut) and spring as lines between its
+    hardpoints where the car carries them (``frames``: (nframe, npoint, 3), MuJoCo's
+    world, in ``names`` order), each sample (nstep,) drawn with the latest frame, its
+    wheel centre at rest drawn at (x_m, 0, the drawn wheel's radius); link names
+    prefixed ``prefix``. Also where the body is drawn over them: the chassis pivots'
+    mean lateral offset from the wheel centre and the highest one's height above it
+    (m, at rest)."""
+    from suspga.linkage.hardpoints import COLOURS, LINKS, SPRING
+
+    at = {n: i for i, n in enumerate(names)}
+    centre = frames[0, at["wheel_centre"]]
+    hold = np.minimum(np.arange(len(x_m)) // _every(timestep_s), len(frames) - 1)
+    drawn = frames[hold] - centre + np.array([0.0, 0.0, WHEEL_RADIUS_M])
+    drawn[..., 0] += x_m[:, None]
+
+    def link(name: str, points: Sequence[str], rgb, width: float = 0.03) -> Link:
+        return Link(prefix + name, drawn[:, [at[p] for p in points]], rgb, width)
+
+    links = tuple(link(n, pts, COLOURS[n]) for n, pts in LINKS[template].items())
+    links += (link("spring", SPRING[template], SPRING_RGB, 0.05),)
+    chassis = frames[0, [at[n] for n in at if n.endswith(("_front", "_back", "_chassis"))]]
+    offset = chassis - centre
+    return links, float(np.mean(offset[:, 1])), float(np.max(offset[:, 2]))
 
 
 def corner_responses(r: LinkageCarResponses) -> tuple[np.ndarray, ...]:
@@ -265,44 +303,24 @@ def rig(
     spring as lines between the hardpoints where the car carries them, the body a box
     over the chassis's pivots; x along the road, y across (the wheel centre at 0 at
     rest), z up (the wheel centre at the drawn wheel's radius at rest)."""
-    from suspga.linkage.hardpoints import COLOURS, LINKS, SPRING
-
     r = responses
     wheel_z = WHEEL_RADIUS_M + r.wheel_disp_m[index]
     rigs = Rig(boxes=(), wheels=(("wheel", x_m, wheel_z),), springs=())
     if r.points_m is None or not template:
         return dataclasses.replace(rigs, boxes=(_body(r, index, x_m, None),))
-    every = _every(r.timestep_s)
     frames = r.points_m[index]  # (nframe, npoint, 3), MuJoCo's world
-    at = {n: i for i, n in enumerate(r.point_names)}
-    centre = frames[0, at["wheel_centre"]]
-    # each sample drawn with the latest frame (the replay's frames fall on them)
-    hold = np.minimum(np.arange(len(x_m)) // every, len(frames) - 1)
-    drawn = frames[hold] - centre + np.array([0.0, 0.0, WHEEL_RADIUS_M])
-    drawn[..., 0] += x_m[:, None]
-
-    def link(name: str, points: Sequence[str], rgb, width: float = 0.03) -> Link:
-        return Link(name, drawn[:, [at[p] for p in points]], rgb, width)
-
-    links = tuple(link(n, pts, COLOURS[n]) for n, pts in LINKS[template].items())
-    links += (link("spring", SPRING[template], SPRING_RGB, 0.05),)
-    chassis = [at[n] for n in at if n.endswith(("_front", "_back", "_chassis"))]
-    inboard = float(np.mean(frames[0, chassis, 1]) - centre[1])
-    return dataclasses.replace(
-        rigs, boxes=(_body(r, index, x_m, (frames, chassis, centre, inboard)),), links=links
-    )
+    links, inboard, top = corner_links(frames, r.point_names, template, x_m, r.timestep_s)
+    return dataclasses.replace(rigs, boxes=(_body(r, index, x_m, (inboard, top)),), links=links)
 
 
-def _body(r: LinkageCarResponses, index: int, x_m: np.ndarray, chassis) -> Box:
-    """The body as a box over the chassis's pivots (or over the wheel without them)."""
-    if chassis is None:
-        z0, y = WHEEL_RADIUS_M + 0.5, 0.0
-    else:
-        frames, points, centre, inboard = chassis
-        z0 = WHEEL_RADIUS_M + float(np.max(frames[0, points, 2]) - centre[2]) + 0.1
-        y = inboard
+def _body(r: LinkageCarResponses, index: int, x_m: np.ndarray, over) -> Box:
+    """The body as a box over the chassis's pivots (``over``: their lateral offset from
+    the wheel centre and the highest one's height above it, m), or over the wheel
+    without them."""
+    inboard, top = (0.0, 0.4) if over is None else over
+    z0 = WHEEL_RADIUS_M + top + 0.1
     return Box("body", BODY_SIZE_M, -BODY_SIZE_M[2] / 2, x_m, z0 + r.body_disp_m[index],
-               np.zeros_like(x_m), y=y)  # fmt: skip
+               np.zeros_like(x_m), y=inboard)  # fmt: skip
 
 
 def exact_with(

@@ -257,3 +257,57 @@ def test_a_nonlinear_damper_and_stops_act_along_each_spring_line():
     assert parts[:, 0, 1].max() > 0 and parts[:, 1, 2].max() > 0  # both stops engaged
     for j, field in enumerate(("heave_accel_mps2", "pitch_accel_radps2")):
         assert rms(getattr(got, field)[0]) == pytest.approx(rms(accel[:, j]), rel=0.005), field
+
+
+def test_a_short_study_logs_a_replay_of_both_corners_moving_with_their_wheels(tmp_path):
+    """``suspga optimize`` on a small half-car study over a pothole: the log reads back
+    with CRCs; its replay draws each corner's arms rigid, the front corner's upright
+    down into the dip with its wheel and back, the rear corner's a + b later; the
+    layout's camera follows the front corner."""
+    import json
+
+    import yaml
+
+    from suspga.linkage.hardpoints import LINKS
+    from suspga.log import layout
+    from suspga.log.reader import read_log
+    from tests.conftest import run_cli
+    from tests.linkage.test_kinematics_log import scene_frames
+
+    data = {
+        "name": "half-linkage-log",
+        "vehicle": {"model": "half_car_linkage", "hardpoints": str(FILES["double_wishbone"]),
+                    "front_suspension_damping": 8000.0, "rear_suspension_damping": 8000.0},
+        "road": {"kind": "event", "length": 10.0, "background": "flat",
+                 "events": [{"shape": "cosine_dip", "start": 2.0, "length": 0.8,
+                             "depth": 0.04}]},
+        "speed": 8.0,
+        "design": {"ks_f": [100000, 400000], "ks_r": [100000, 400000]},
+        "ga": {"population": 6, "generations": 2, "seed": 2},
+    }  # fmt: skip
+    scen_file = tmp_path / "half.yaml"
+    scen_file.write_text(yaml.safe_dump(data))
+    log = tmp_path / "run.mcap"
+    status, out, err = run_cli(["optimize", str(scen_file), "--json", "--log", str(log)])
+    assert status == 0, err
+    assert json.loads(out)["best"]
+    record = read_log(log)  # CRCs checked
+    assert record.complete and record.kind.name == "half_car_linkage"
+    frames = scene_frames(log)
+    assert len(frames) == record.counts["/scene"] > 30
+    dips = {}
+    for axle in hcl.AXLES:
+        for link in (*LINKS["double_wishbone"], "spring"):
+            assert f"{axle}_{link}" in frames[0], (axle, link)
+        for link in LINKS["double_wishbone"]:
+            drawn = np.array([f[f"{axle}_{link}"] for f in frames])  # (frames, points, 3)
+            sides = np.linalg.norm(np.diff(drawn, axis=1), axis=2)
+            np.testing.assert_allclose(sides, sides[:1].repeat(len(frames), 0), atol=1e-5)
+        upright = np.array([f[f"{axle}_upright"][1, 2] for f in frames])  # the wheel centre
+        assert upright.min() < upright[0] - 0.01 and abs(upright[-1] - upright[0]) < 0.01
+        dips[axle] = int(np.argmin(upright))
+    p = config.from_mapping(data).parameters()
+    frame_s = 1.0 / 50.0
+    assert dips["rear"] - dips["front"] == pytest.approx((p["a"] + p["b"]) / 8.0 / frame_s, abs=3)
+    replay = layout.build_layout(record.kind)["configById"]["3D!replay"]
+    assert replay["followTf"] == "front_wheel" and replay["cameraState"]["distance"] < 3
