@@ -4,8 +4,10 @@ process (a benchmark; docs/performance.md).
 The HMMWV front double wishbone and Chrono's generic MacPherson strut as MJCF
 (``suspga.linkage.mjcf``: their equality constraints at the settings that close the
 loops to 1e-7 m, ``implicitfast`` at 0.2 ms) against the shipped semi-active
-study's quarter car (its MJCF, the same integrator and step) with its passive damper:
-``mj_step`` per step, best of ``--repeats``.
+study's quarter car (its MJCF, the same integrator and step) with its passive damper;
+and the half car on either corner (``scenarios/half_car_linkage_bump.yaml``, its
+design's midpoint, the corners' parameters as built) against the slide-joint half car
+of the same numbers: ``mj_step`` per step, best of ``--repeats``.
 
 Run: python benchmarks/bench_linkage.py [--steps 20000] [--repeats 5] [--docs]
 """
@@ -55,19 +57,39 @@ def main() -> None:
     data["design"] = {"ks": data["design"]["ks"], "cs": [500.0, 9000.0]}
     data["simulation"] = {"timestep": mjcf.TIMESTEP_S, "integrator": "implicitfast"}
     slide = build_model(suspga.load(data, base_dir=ROOT))
-    models = {
-        "slide-joint quarter car": slide,
-        "double wishbone (HMMWV front)": mjcf.build(load(DATA / "HMMWV_DoubleWishboneFront.json")),
-        "MacPherson strut (generic)": mjcf.build(load(DATA / "Generic_MacPhersonStrut.json")),
+    half = yaml.safe_load((ROOT / "scenarios" / "half_car_linkage_bump.yaml").read_text())
+    half["vehicle"]["hardpoints"] = str(DATA / "HMMWV_DoubleWishboneFront.json")
+    half_strut = {
+        **half,
+        "vehicle": {**half["vehicle"], "hardpoints": str(DATA / "Generic_MacPhersonStrut.json")},
     }
-    times = {name: per_step_us(model, args.steps, args.repeats) for name, model in models.items()}
-    base = times["slide-joint quarter car"]
+    half_slide = {
+        **half,
+        "vehicle": {k: v for k, v in half["vehicle"].items() if k != "hardpoints"}
+        | {"model": "half_car"},
+        "simulation": {"timestep": mjcf.TIMESTEP_S, "integrator": "implicitfast"},
+    }
+    # (name, model, the slide-joint twin it is measured against)
+    models = (
+        ("slide-joint quarter car", slide, "slide-joint quarter car"),
+        ("double wishbone (HMMWV front)", mjcf.build(load(DATA / "HMMWV_DoubleWishboneFront.json")),
+         "slide-joint quarter car"),
+        ("MacPherson strut (generic)", mjcf.build(load(DATA / "Generic_MacPhersonStrut.json")),
+         "slide-joint quarter car"),
+        ("slide-joint half car", build_model(suspga.load(half_slide, base_dir=ROOT)),
+         "slide-joint half car"),
+        ("half car on HMMWV corners", build_model(suspga.load(half, base_dir=ROOT)),
+         "slide-joint half car"),
+        ("half car on strut corners", build_model(suspga.load(half_strut, base_dir=ROOT)),
+         "slide-joint half car"),
+    )  # fmt: skip
+    times = {name: per_step_us(model, args.steps, args.repeats) for name, model, _ in models}
     out.print(f"mj_step, {mjcf.TIMESTEP_S * 1e3:g} ms implicitfast, best of {args.repeats} x "
-              f"{args.steps} steps")  # fmt: skip
+              f"{args.steps} steps; x slide: against the slide-joint twin")  # fmt: skip
     out.print(f"{'model':<32}{'nv':>4}{'neq':>5}{'us/step':>9}{'x slide':>9}")
-    for name, model in models.items():
+    for name, model, twin in models:
         t = times[name]
-        out.print(f"{name:<32}{model.nv:>4}{model.neq:>5}{t:9.2f}{t / base:9.2f}")
+        out.print(f"{name:<32}{model.nv:>4}{model.neq:>5}{t:9.2f}{t / times[twin]:9.2f}")
     out.write_docs(args.docs)
 
 

@@ -39,8 +39,7 @@ from suspga.config.scenario import (
 from suspga.config.yaml_reader import Reader, number, safe_load
 from suspga.control import compose as control
 from suspga.errors import InputError
-from suspga.linkage.hardpoints import Hardpoints
-from suspga.linkage.hardpoints import load as load_hardpoints
+from suspga.linkage import hardpoints as hardpoints_file  # (which reads YAML with this package)
 from suspga.vehicles import DEFAULT_KIND
 from suspga.vehicles.base import Kind
 from suspga.vehicles.components import Fitted, compose, corner_values, parameter_names
@@ -251,7 +250,7 @@ def from_mapping(data: Any, *, file: str = "<memory>", base_dir: Path = Path()) 
     return scenario
 
 
-def read_hardpoints(veh: Reader, base_dir: Path) -> Hardpoints:
+def read_hardpoints(veh: Reader, base_dir: Path) -> hardpoints_file.Hardpoints:
     """A linkage kind's ``vehicle.hardpoints``: a Chrono::Vehicle suspension JSON or
     YAML file, relative to the scenario's folder (``linkage.hardpoints.load``)."""
     if not veh.has("hardpoints"):
@@ -259,7 +258,7 @@ def read_hardpoints(veh: Reader, base_dir: Path) -> Hardpoints:
     path = scenario_path(veh, "hardpoints", base_dir)
     if not path.is_file():
         raise veh.error("hardpoints", f"no hardpoints file at {path}")
-    return load_hardpoints(path)
+    return hardpoints_file.load(path)
 
 
 def _complete_components(veh: Reader, kind: Kind, base: dict[str, float], genes: set[str]) -> None:
