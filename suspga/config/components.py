@@ -151,8 +151,6 @@ def _corner(
                         "clearance", f"must be at least 0 m from ride height, got {clearance:g}"
                     )
                 values[stop + "_clearance"] = clearance
-            if r.has("table") and line:
-                raise r.error("table", "a linkage corner's stop takes a stiffness (no table)")
             if r.has("table"):
                 if r.has("stiffness"):
                     raise r.error("table", "give a stiffness or a table, not both")

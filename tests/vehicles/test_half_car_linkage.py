@@ -146,6 +146,27 @@ def test_the_reference_tells_a_slide_joint_wheel_rate():
     assert abs(rms(accel[1]) / rms(got) - 1.0) > 0.02
 
 
+def test_the_load_turning_with_the_pitch_is_in_the_car():
+    """The reference's stiffness (F_t - m_u g) * forward between travel and pitch is
+    MuJoCo's: on the strut (its wheel moves forward 0.10 m per m of travel) at 2 Hz,
+    the reference without it misses the r.m.s. heave acceleration by more than 0.8 %,
+    with it MuJoCo is within 0.3 %."""
+    h = load(FILES["macpherson"])
+    scen = scenario(FILES["macpherson"], 2.0)
+    p = scen.parameters(DESIGNS[0])
+    right = hcl.axles_of(h, p)
+    without = tuple(dataclasses.replace(a, forward=0.0) for a in right)
+    front, rear = scen.road_input(0.0), scen.road_input(p["a"] + p["b"])
+    u = np.column_stack(
+        [front.elevation_m, front.velocity_mps, rear.elevation_m, rear.velocity_mps]
+    )
+    accel = [linear_run(*hcl.matrices_of(p, axles), u, front.time_s)[1][:, 4] for axles in
+             (right, without)]  # fmt: skip
+    got = rms(simulated(scen, DESIGNS[:1]).heave_accel_mps2[0])
+    assert got == pytest.approx(rms(accel[0]), rel=0.003)
+    assert abs(rms(accel[1]) / got - 1.0) > 0.008
+
+
 def test_a_nonlinear_damper_and_stops_act_along_each_spring_line():
     """A bilinear damper on each axle (knee 5 mm/s), a bump stop at the front and a
     rebound stop at the rear (1 and 0.7 mm along the line), against the small-motion

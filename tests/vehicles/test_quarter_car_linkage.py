@@ -21,7 +21,7 @@ from suspga.sim.model import build_model
 from suspga.sim.rollout import BatchSimulator
 from suspga.vehicles import quarter_car
 from suspga.vehicles.base import linear_run
-from tests.conftest import run_cli
+from tests.conftest import ROOT, run_cli
 from tests.linkage.test_geometry import FILES, perturbed
 from tests.linkage.test_kinematics_log import scene_frames
 
@@ -170,9 +170,11 @@ def test_a_hardpoints_key_belongs_to_the_linkage_kind_only(tmp_path):
         config.from_mapping(data)
 
 
-def test_a_nonlinear_damper_and_stops_act_along_the_spring_line(tmp_path):
+@pytest.mark.parametrize("bump", ["linear", "table"])
+def test_a_nonlinear_damper_and_stops_act_along_the_spring_line(bump, tmp_path):
     """A bilinear damper (knee 5 mm/s, well inside the motion) and bump and rebound
-    stops (1 and 1.5 mm along the line) on the HMMWV corner's spring line against the
+    stops (1 and 1.5 mm along the line; the bump stop linear or an elastomer's
+    tabulated curve) on the HMMWV corner's spring line against the
     small-motion car written out by hand and integrated with scipy (DOP853, tight
     tolerances): the line's extension MR (z_b - z_w) and its rate, the damper's and
     stops' forces F along it, MR F at the wheel; the r.m.s. body acceleration, travel,
@@ -187,7 +189,10 @@ def test_a_nonlinear_damper_and_stops_act_along_the_spring_line(tmp_path):
     data["vehicle"]["damper"] = {"kind": "bilinear", "bump_low": 6000.0, "bump_high": 2000.0,
                                  "rebound_low": 15000.0, "rebound_high": 5000.0,
                                  "knee": 0.005}  # fmt: skip
-    data["vehicle"]["bump_stop"] = {"clearance": 0.001, "stiffness": 300000.0}  # on the line
+    data["vehicle"]["bump_stop"] = {  # on the line
+        "linear": {"clearance": 0.001, "stiffness": 300000.0},
+        "table": {"clearance": 0.001, "table": str(ROOT / "tests" / "data" / "elastomer_stop.csv")},
+    }[bump]
     data["vehicle"]["rebound_stop"] = {"clearance": 0.0015, "stiffness": 200000.0}
     data["design"] = {"ks": [100000, 400000], "bump_low": [2000, 10000]}
     scen = config.from_mapping(data)
@@ -237,7 +242,7 @@ def test_a_nonlinear_damper_and_stops_act_along_the_spring_line(tmp_path):
     damper = fitted.damper_force(line)
     assert np.abs(line).max() > 4 * 0.005  # the knee is crossed
     extension = mr * (x[0] - x[1])
-    assert extension.min() < -0.002 and extension.max() > 0.0025  # both stops engaged
+    assert extension.min() < -0.0015 and extension.max() > 0.0018  # both stops engaged
     metrics = scen.kind.ride_metrics(got, [p])
     for stop in ("bump", "rebound"):
         b, r = fitted.stop_force(extension)
@@ -259,8 +264,7 @@ def test_a_nonlinear_damper_and_stops_act_along_the_spring_line(tmp_path):
 
 
 def test_a_linkage_corner_refuses_what_its_line_does_not_carry(tmp_path):
-    for section in ({"bump_stop": {"clearance": 0.04, "table": "stop.csv"}},
-                    {"spring": {"kind": "progressive", "k2": 1e5, "k3": 0.0}},
+    for section in ({"spring": {"kind": "progressive", "k2": 1e5, "k3": 0.0}},
                     {"damper": {"kind": "bilinear", "motion_ratio": 0.5}},
                     {"control": {"law": "skyhook"}}):  # fmt: skip
         data = mapping(FILES["double_wishbone"])

@@ -117,9 +117,11 @@ def add_to_spec(spec: Any, corner: Corner, chosen: CornerSpec, values: Mapping[s
                 tendon.wrap_joint(corner.joint, corner.sign)  # its length: the extension
             tendon.springlength = [-BAND_M, BAND_M]  # placed per design (:func:`write`)
             continue
-        ride = _ride(corner, fitted, values, None)
+        ride = _ride(corner, fitted, values, None) if not corner.line else 0.0
         for i, term in enumerate(fitted.stop_terms(stop, ride, corner.sign)):
-            _position_actuator(mujoco, spec, f"{names[f'{stop}_table']}{i}", corner.joint, term)
+            # a line's: on the spring's tendon, its terms placed per design (:func:`write`)
+            _position_actuator(mujoco, spec, f"{names[f'{stop}_table']}{i}", corner.joint, term,
+                               tendon=bool(corner.line))  # fmt: skip
     if chosen.spring == "table":
         ref = corner.sign * fitted.static_compression(corner.static_load(values))
         ref = ref if corner.preloaded else 0.0
@@ -134,11 +136,13 @@ def add_to_spec(spec: Any, corner: Corner, chosen: CornerSpec, values: Mapping[s
 
 
 def _position_actuator(
-    mujoco: Any, spec: Any, name: str, joint: str, term: tuple[float, ...]
+    mujoco: Any, spec: Any, name: str, joint: str, term: tuple[float, ...], *, tendon: bool = False
 ) -> None:
-    """A clamped affine actuator on a joint's position: clip(b0 + b1 q, lo, hi)."""
+    """A clamped affine actuator on a joint's position (``tendon``: a tendon's length):
+    clip(b0 + b1 q, lo, hi)."""
     b0, b1, lo, hi = term
-    act = spec.add_actuator(name=name, target=joint, trntype=mujoco.mjtTrn.mjTRN_JOINT)
+    trn = mujoco.mjtTrn.mjTRN_TENDON if tendon else mujoco.mjtTrn.mjTRN_JOINT
+    act = spec.add_actuator(name=name, target=joint, trntype=trn)
     act.gaintype = mujoco.mjtGain.mjGAIN_FIXED
     act.gainprm[0] = 0.0
     act.biastype = mujoco.mjtBias.mjBIAS_AFFINE
@@ -166,7 +170,7 @@ def write(
         if curve is not None:
             model.tendon_damping[model.tendon(prefix + corner.joint).id] = 0.0
         if chosen.bump_stop or chosen.rebound_stop:
-            _line_stops(model, corner, chosen, fitted.values, prefix)
+            _line_stops(model, corner, fitted, prefix)
         return
     joint = model.joint(prefix + corner.joint)
     if curve is not None:
@@ -210,23 +214,29 @@ def write(
             model.tendon_stiffness[t] = v["rebound_stop_stiffness"]
 
 
-def _line_stops(
-    model: Any, corner: Corner, chosen: CornerSpec, v: Mapping[str, float], prefix: str
-) -> None:
-    """A linkage corner's stops: each a spring on a tendon along the spring's line,
-    its dead band's edge the clearance (m along the line) from the line's length at
-    the design position (the corner's rest, ``linkage.ride.rest``)."""
+def _line_stops(model: Any, corner: Corner, fitted: Fitted, prefix: str) -> None:
+    """A linkage corner's stops along the spring's line, engaged the clearance (m along
+    the line) from its length at the design position (the corner's rest,
+    ``linkage.ride.rest``): a linear one a spring on a tendon along the line with a
+    dead band, a tabulated one clamped affine actuators on the line's length."""
     import mujoco
 
     names = _names(corner, prefix)
+    chosen, v = fitted.spec, fitted.values
     data = mujoco.MjData(model)
     mujoco.mj_fwdPosition(model, data)  # at qpos0, the design position
     ride = float(data.ten_length[model.tendon(prefix + corner.joint).id])
-    if chosen.bump_stop:
+    for stop in ("bump", "rebound"):
+        if getattr(chosen, f"{stop}_stop") and getattr(chosen, f"{stop}_table") is not None:
+            for i, (b0, b1, lo, hi) in enumerate(fitted.stop_terms(stop, ride, 1.0)):
+                a = model.actuator(f"{names[f'{stop}_table']}{i}").id
+                model.actuator_biasprm[a, :3] = [b0, b1, 0.0]
+                model.actuator_forcerange[a] = [lo, hi]
+    if chosen.bump_stop and chosen.bump_table is None:
         t = model.tendon(names["bump_stop"]).id
         model.tendon_lengthspring[t] = [ride - v["bump_stop_clearance"], BAND_M]
         model.tendon_stiffness[t] = v["bump_stop_stiffness"]
-    if chosen.rebound_stop:
+    if chosen.rebound_stop and chosen.rebound_table is None:
         t = model.tendon(names["rebound_stop"]).id
         model.tendon_lengthspring[t] = [-BAND_M, ride + v["rebound_stop_clearance"]]
         model.tendon_stiffness[t] = v["rebound_stop_stiffness"]
