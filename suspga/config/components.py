@@ -50,6 +50,7 @@ MAX_TABLE_POINTS = 10_000
 # ``reference.nonlinear``); the seat car's corner takes only a controller
 COMPONENT_KINDS = (
     "quarter_car", "half_car", "full_car", "quarter_car_linkage", "half_car_linkage",
+    "full_car_linkage",
 )  # fmt: skip
 # a linkage corner's: along its spring's line
 LINE_SECTIONS = ("damper", "bump_stop", "rebound_stop", "tire")

@@ -140,6 +140,9 @@ def attach(spec: mujoco.MjSpec, h: Hardpoints, prefix: str = "") -> None:
     frame = mount.add_frame(pos=[-centre[0], 0.0, -centre[2]])
     frame.attach_body(carrier, prefix, "")
     spec.site(prefix + "tyre_ref").pos = [mount.pos[0], centre[1], 0.0]
+    axle = spec.site(prefix + "axle")  # the body's point over the wheel centre
+    if axle is not None:
+        axle.pos = [0.0, centre[1], 0.0]
 
 
 def _corner(spec: mujoco.MjSpec, h: Hardpoints, chassis, chassis_name: str) -> None:
@@ -175,7 +178,9 @@ def rest_at_design(
 
     At the design position every acceleration of the body's joints (``body_joints``)
     and of each corner's lower arm is affine in the tyre references' heights and the
-    springs' free lengths: one linear solve, exact for rigid loops. The loops' soft
+    springs' free lengths: one linear solve, exact for rigid loops (on four tyres one
+    freedom is left, the warp: the least-squares solve takes the least change, which
+    keeps a left-right symmetric car's rest symmetric). The loops' soft
     closures then leave the rest a little off the design (the strut's spring by
     0.7 mm): one Newton step on the references and free lengths, over trial rests
     (``sim.equilibrium``) for a finite-difference Jacobian, puts the body's joints
@@ -213,7 +218,8 @@ def rest_at_design(
     r0 = residual(guess)
     step = 0.01
     jac = np.column_stack([(residual(guess + step * e) - r0) / step for e in np.eye(2 * n)])
-    u = guess - np.linalg.solve(jac, r0)
+    # four tyres leave one freedom (the warp): the least change, level for a symmetric car
+    u = guess - np.linalg.lstsq(jac, r0, rcond=None)[0]
 
     joints = [model.joint(prefix + j).qposadr[0] for j in body_joints]
 
@@ -228,7 +234,7 @@ def rest_at_design(
 
     g0 = off(u)
     jac = np.column_stack([(off(u + REST_STEP_M * e) - g0) / REST_STEP_M for e in np.eye(2 * n)])
-    place(u - np.linalg.solve(jac, g0))
+    place(u - np.linalg.lstsq(jac, g0, rcond=None)[0])
 
 
 def build(h: Hardpoints, car: LinkageCar) -> Built:
@@ -259,28 +265,46 @@ def build(h: Hardpoints, car: LinkageCar) -> Built:
 def masses(built: Built) -> tuple[float, float, float]:
     """The car's inertia against (body height, travel s = wheel - body height) at
     rest: (every part's mass, the wheel's effective mass m_w, their coupling m_c), kg:
-    kinetic energy = 1/2 (M z_b'^2 + 2 m_c z_b' s' + m_w s'^2). A slide-joint quarter
-    car has m_c = m_w = its unsprung mass; a linkage's arms make them differ a little.
-    The wheel's motion is the least-energy one that keeps the loops closed and moves
-    the wheel centre at unit vertical speed relative to the body."""
-    model = built.model
+    kinetic energy = 1/2 (M z_b'^2 + 2 m_c z_b' s' + m_w s'^2) (:func:`reduced_mass`).
+    A slide-joint quarter car has m_c = m_w = its unsprung mass; a linkage's arms
+    make them differ a little."""
+    m = reduced_mass(built.model, built.rest_qpos, ("heave",), (("wheel_centre", "body_imu"),))
+    return float(m[0, 0]), float(m[1, 1]), float(m[0, 1])
+
+
+def reduced_mass(
+    model: mujoco.MjModel,
+    qpos: np.ndarray,
+    body_joints: Sequence[str],
+    wheels: Sequence[tuple[str, str]],
+) -> np.ndarray:
+    """A linkage car's inertia at ``qpos`` against its small-motion coordinates: each of
+    the body's joints' velocity (``body_joints``), then each wheel centre's vertical
+    velocity relative to the body's point over it (``wheels``: (wheel centre site,
+    body site) pairs), (k, k) kg (kg.m, kg.m^2 for the joints' angles): kinetic energy
+    = 1/2 g' M g. For each coordinate the car's motion is the least-energy one that
+    keeps the loops closed (MuJoCo's mass matrix and constraint Jacobian, a KKT solve)
+    and moves that coordinate at unit speed, the others held."""
     data = mujoco.MjData(model)
-    data.qpos[:] = built.rest_qpos
+    data.qpos[:] = qpos
     mujoco.mj_forward(model, data)
     nv = model.nv
     mass = np.zeros((nv, nv))
     mujoco.mj_fullM(model, data, mass)
     closed = data.efc_J[: data.nefc * nv].reshape(data.nefc, nv)
-    jacp = np.zeros((3, nv))
-    mujoco.mj_jacSite(model, data, jacp, None, model.site("wheel_centre").id)
-    heave = np.zeros(nv)
-    heave[model.joint("heave").dofadr[0]] = 1.0
-    a = np.vstack([closed, heave, jacp[2] - heave])
-    b = np.zeros(len(a))
-    b[-1] = 1.0
+    rows = [np.eye(nv)[model.joint(j).dofadr[0]] for j in body_joints]
+    for wheel, body in wheels:
+        jac = [np.zeros((3, nv)), np.zeros((3, nv))]
+        for j, site in zip(jac, (wheel, body), strict=True):
+            mujoco.mj_jacSite(model, data, j, None, model.site(site).id)
+        rows.append(jac[0][2] - jac[1][2])
+    a = np.vstack([closed, *rows])
     kkt = np.block([[mass, a.T], [a, np.zeros((len(a), len(a)))]])
-    v = np.linalg.lstsq(kkt, np.r_[np.zeros(nv), b], rcond=None)[0][:nv]
-    return float(np.sum(model.body_mass)), float(v @ mass @ v), float(heave @ mass @ v)
+    k = len(rows)
+    targets = np.zeros((nv + len(a), k))
+    targets[nv + len(closed) :, :] = np.eye(k)
+    v = np.linalg.lstsq(kkt, targets, rcond=None)[0][:nv]  # (nv, k), a motion per column
+    return v.T @ mass @ v
 
 
 def run(

@@ -120,7 +120,7 @@ REPLAY = {
 }
 
 
-# a half car on linkage corners: the front corner from ahead and a little outboard,
+# a car on linkage corners: its front (left) corner from ahead and a little outboard,
 # following its wheel (the body's frame is at the CG, between the axles), so that its
 # arms, upright and tie rod are seen swinging between the body and the wheel
 LINKAGE_PAIR_REPLAY = {
@@ -156,7 +156,9 @@ def _replay(kind: Kind) -> dict:
     """The 3D panel for a kind: a linkage corner's closer views, else the car's."""
     if not kind.linkage:
         return REPLAY
-    return LINKAGE_REPLAY if kind.corner_mounts == ("",) else LINKAGE_PAIR_REPLAY
+    if kind.corner_mounts == ("",):
+        return LINKAGE_REPLAY
+    return LINKAGE_PAIR_REPLAY | {"followTf": f"{kind.corner_mounts[0]}wheel"}
 
 
 def _progress(algorithm: str, objectives: Sequence[str]) -> dict[str, dict]:

@@ -85,8 +85,9 @@ def vehicle_spec(scen: Scenario) -> mujoco.MjSpec:
     model_spec = mujoco.MjSpec.from_string(scen.mjcf_xml)
     model_spec.modelfiledir = str(Path(scen.model_path).parent)
     if scen.hardpoints is not None:
-        for prefix in scen.kind.corner_mounts:
-            ride.attach(model_spec, scen.hardpoints, prefix)
+        for prefix in scen.kind.corner_mounts:  # the right corners the file's mirror
+            h = scen.hardpoints.mirrored() if prefix in scen.kind.mirrored else scen.hardpoints
+            ride.attach(model_spec, h, prefix)
     for corner, chosen in scen.kind.fitted():
         components.add_to_spec(model_spec, corner, chosen, scen.parameters())
         along = corner.line  # a linkage corner's spring line, a tendon

@@ -24,6 +24,7 @@ MODULES = (
     "full_car",
     "quarter_car_linkage",
     "half_car_linkage",
+    "full_car_linkage",
 )  # the registering line
 
 KINDS: dict[str, Kind] = {

@@ -419,6 +419,8 @@ class Kind:
             ``vehicle.hardpoints`` file (``suspga.linkage``).
         corner_mounts: a linkage kind's corners' name prefixes (``linkage.ride.attach``:
             ``""`` under the MJCF's ``body``, ``front_`` under its ``front_mount``).
+        mirrored: the corner mounts that take the file's corner mirrored in y (the
+            right side's).
         geometry: a linkage kind's (kind, hardpoints) -> the kind completed with the
             corner's geometry (its exact reference, its frequencies), as a scenario's
             ``kind`` composes it; None: not a linkage kind.
@@ -453,6 +455,7 @@ class Kind:
     max_timestep_s: float | None = None
     linkage: bool = False
     corner_mounts: tuple[str, ...] = ("",)
+    mirrored: tuple[str, ...] = ()
     geometry: Callable[[Kind, Any], Kind] | None = None
 
     def fitted(self) -> tuple[tuple[Any, Any], ...]:

@@ -174,7 +174,7 @@ def _optional(name: str) -> tuple[str, type, dataclasses.Field]:
     return (name, np.ndarray | None, dataclasses.field(default=None))
 
 
-_COMPONENT_FIELDS = (
+COMPONENT_FIELDS = (
     "susp_velocity_mps", "tire_load_n", "damper_force_n", "spring_force_n", "stop_force_n"
 )  # fmt: skip
 
@@ -195,7 +195,7 @@ FullCarResponses = dataclasses.make_dataclass(
         *((f"{c}_tire_force_n", np.ndarray) for c in CORNER_NAMES),
         ("static_tire_force_n", np.ndarray),
         ("failure", tuple),
-        *(_optional(f"{c}_{f}") for c in CORNER_NAMES for f in _COMPONENT_FIELDS),
+        *(_optional(f"{c}_{f}") for c in CORNER_NAMES for f in COMPONENT_FIELDS),
     ],
     bases=(BatchRows,),
     frozen=True,
@@ -263,6 +263,24 @@ def one_design(
     )
 
 
+def body_fields(r: Readout) -> dict[str, np.ndarray]:
+    """The body's responses from the chassis's sensors (``cg_pos``, ``cg_vel``,
+    ``pitch_angle``, ``pitch_rate``, ``roll_angle``, ``roll_rate``, ``seat_vel``):
+    heave, pitch, roll, their accelerations and the seat's, (n, nstep) each, with the
+    sample times."""
+    return {
+        "time_s": r.time_s,
+        "timestep_s": r.timestep_s,
+        "heave_m": r.change("cg_pos", 2),
+        "pitch_rad": r.change("pitch_angle"),
+        "roll_rad": r.change("roll_angle"),
+        "heave_accel_mps2": r.rate("cg_vel", 2),
+        "pitch_accel_radps2": r.rate("pitch_rate"),
+        "roll_accel_radps2": r.rate("roll_rate"),
+        "seat_accel_mps2": r.rate("seat_vel", 2),
+    }
+
+
 def extract(r: Readout) -> FullCarResponses:
     """Responses from the MJCF's sensors."""
     static = r.static_force_n
@@ -273,15 +291,7 @@ def extract(r: Readout) -> FullCarResponses:
         per_corner[f"{c}_travel_m"] = -r.change(f"{c}_travel")
         per_corner[f"{c}_tire_force_n"] = r.value(f"tire_{c}_force") - static[:, i : i + 1]
     return FullCarResponses(
-        time_s=r.time_s,
-        timestep_s=r.timestep_s,
-        heave_m=r.change("cg_pos", 2),
-        pitch_rad=r.change("pitch_angle"),
-        roll_rad=r.change("roll_angle"),
-        heave_accel_mps2=r.rate("cg_vel", 2),
-        pitch_accel_radps2=r.rate("pitch_rate"),
-        roll_accel_radps2=r.rate("roll_rate"),
-        seat_accel_mps2=r.rate("seat_vel", 2),
+        **body_fields(r),
         **per_corner,
         static_tire_force_n=static,
         failure=r.failure,
@@ -315,7 +325,7 @@ def _corner(name: str, index: int) -> Corner:
         f"cs_{name[0]}",
         lambda p: _spring_share(p, name),
         responses,
-        tuple(f"{name}_{f}" for f in _COMPONENT_FIELDS),
+        tuple(f"{name}_{f}" for f in COMPONENT_FIELDS),
         index=index,
         sign=-1.0,
         preloaded=True,

@@ -110,32 +110,44 @@ class HalfCarLinkageResponses(half_car.HalfCarResponses):
     point_names: tuple[str, ...] = ()
 
 
+def corner_fields(r: Readout, corner: str, index: int) -> dict[str, object]:
+    """One linkage corner's responses from its sensors (``<corner>_axle_pos``,
+    ``_wheel_pos``, ``_spin_pos``, ``_spring_length``, ``_tire_force``,
+    ``_hp_<point>``), (n, nstep) each: the wheel centre's height change, the travel
+    (the body's point over it less the wheel centre), the tyre's force change from its
+    static load (tyre ``index``), the camber change (SAE J670), the spring's length, and
+    the hardpoints (``quarter_car_linkage.points_of``) with their names."""
+    from suspga.linkage.kinematics import camber_of  # (suspga.linkage loads this package)
+
+    wheel = r.change(f"{corner}_wheel_pos", 2)
+    spin = np.stack(
+        [r.value(f"{corner}_spin_pos", a) - r.value(f"{corner}_wheel_pos", a) for a in range(3)]
+    )
+    camber = camber_of(spin, np.sign(spin[1][:, :1]))
+    points, names = qcl.points_of(r, f"{corner}_")
+    return {
+        f"{corner}_wheel_disp_m": wheel,
+        f"{corner}_travel_m": r.change(f"{corner}_axle_pos", 2) - wheel,
+        f"{corner}_tire_force_n": r.value(f"{corner}_tire_force")
+        - r.static_force_n[:, index : index + 1],
+        f"{corner}_camber_deg": camber - camber[:, :1],
+        f"{corner}_spring_length_m": r.value(f"{corner}_spring_length"),
+        f"{corner}_points_m": points,
+        "point_names": names,
+    }
+
+
 def extract(r: Readout) -> HalfCarLinkageResponses:
     """Responses from the MJCF's sensors (``cg_pos``, ``cg_vel``, ``pitch_angle``,
     ``pitch_rate``, ``seat_vel``; per axle ``<axle>_axle_pos``, ``<axle>_wheel_pos``,
     ``<axle>_spin_pos``, ``<axle>_spring_length``, ``<axle>_tire_force`` and
     ``<axle>_hp_<point>``)."""
-    from suspga.linkage.kinematics import camber_of  # (suspga.linkage loads this package)
-
-    static = r.static_force_n
     fields = {}
     for i, axle in enumerate(AXLES):
-        fields[f"{axle}_points_m"], fields["point_names"] = qcl.points_of(r, f"{axle}_")
-        wheel = r.change(f"{axle}_wheel_pos", 2)
-        spin = np.stack(
-            [r.value(f"{axle}_spin_pos", a) - r.value(f"{axle}_wheel_pos", a) for a in range(3)]
-        )
-        camber = camber_of(spin, np.sign(spin[1][:, :1]))
-        fields |= {
-            f"{axle}_wheel_disp_m": wheel,
-            f"{axle}_travel_m": r.change(f"{axle}_axle_pos", 2) - wheel,
-            f"{axle}_tire_force_n": r.value(f"{axle}_tire_force") - static[:, i : i + 1],
-            f"{axle}_camber_deg": camber - camber[:, :1],
-            f"{axle}_spring_length_m": r.value(f"{axle}_spring_length"),
-        }
+        fields |= corner_fields(r, axle, i)
     return HalfCarLinkageResponses(
         **half_car.body_fields(r),
-        static_tire_force_n=static,
+        static_tire_force_n=r.static_force_n,
         failure=r.failure,
         **fields,
         **sensor_fields(r, CORNERS),

@@ -176,11 +176,13 @@ def corner_links(
     x_m: np.ndarray,
     timestep_s: float,
     prefix: str = "",
+    *,
+    y_m: float = 0.0,
 ) -> tuple[tuple[Link, ...], float, float]:
     """One corner's arms, upright, tie rod (or strut) and spring as lines between its
     hardpoints where the car carries them (``frames``: (nframe, npoint, 3), MuJoCo's
     world, in ``names`` order), each sample (nstep,) drawn with the latest frame, its
-    wheel centre at rest drawn at (x_m, 0, the drawn wheel's radius); link names
+    wheel centre at rest drawn at (x_m, y_m, the drawn wheel's radius); link names
     prefixed ``prefix``. Also where the body is drawn over them: the chassis pivots'
     mean lateral offset from the wheel centre and the highest one's height above it
     (m, at rest)."""
@@ -191,6 +193,7 @@ def corner_links(
     hold = np.minimum(np.arange(len(x_m)) // _every(timestep_s), len(frames) - 1)
     drawn = frames[hold] - centre + np.array([0.0, 0.0, WHEEL_RADIUS_M])
     drawn[..., 0] += x_m[:, None]
+    drawn[..., 1] += y_m
 
     def link(name: str, points: Sequence[str], rgb, width: float = 0.03) -> Link:
         return Link(prefix + name, drawn[:, [at[p] for p in points]], rgb, width)

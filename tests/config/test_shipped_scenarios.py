@@ -10,6 +10,7 @@ import pytest
 
 from suspga import config
 from suspga.roads.profile import SineRoad
+from suspga.roads.two_track import TwoTrackRoad
 from tests.conftest import ROOT, worst_against_exact
 
 SCENARIOS = sorted((ROOT / "scenarios").glob("*.yaml"))
@@ -26,7 +27,10 @@ def test_shipped_scenario_agrees_with_the_exact_reference(path):
     if scen.kind.components:  # its events lie further down its (short) road: all of it
         short = scen
     if scen.kind.linkage:  # exact for small motions: 0.5 mm at 2 Hz (the camber's second
-        short = dataclasses.replace(short, road=SineRoad(4.0, 0.0005, 16.0))  # order < 0.4 %)
+        road = SineRoad(4.0, 0.0005, 16.0)  # order < 0.4 %); on two paths, rolling the body
+        if isinstance(scen.road, TwoTrackRoad):
+            road = TwoTrackRoad(road, SineRoad(3.0, 0.0003, 16.0))
+        short = dataclasses.replace(short, road=road)
     if scen.kind.controls:  # a sampled law: its exact reference between samples
         worst = _worst_against_controlled(short)
     else:
