@@ -81,7 +81,9 @@ def _axle(axle: str) -> tuple[Parameter, ...]:
 
 
 PARAMETERS = registry(
-    *(full_car.PARAMETERS[n] for n in ("ms", "iy", "ix")),
+    full_car.PARAMETERS["ms"],
+    hcl.PITCH_INERTIA,  # (the yaw inertia follows it)
+    full_car.PARAMETERS["ix"],
     Parameter("a", "cg_to_front", "m", "CG to front axle", body_pos("front_left_mount", 0),
               also=((body_pos("front_right_mount", 0), 1.0),), structural=True),
     Parameter("b", "cg_to_rear", "m", "CG to rear axle", body_pos("rear_left_mount", 0), -1.0,
@@ -423,14 +425,15 @@ def rig(
     for c in CORNER_NAMES:
         offset = 0.0 if c.startswith("front") else -(params["a"] + params["b"])
         frames = getattr(r, f"{c}_points_m")[index]
-        more, _, top = qcl.corner_links(
+        more, inboard, top = qcl.corner_links(
             frames, r.point_names, template, x_m + offset, r.timestep_s, f"{c}_",
             y_m=corner_xy(p, c, track_m)[1],
         )  # fmt: skip
         links += more
         tops.append(top)
+    # a slab over the chassis pivots, reaching just past them: the arms seen outboard
     bottom = max(max(tops), WHEEL_RADIUS_M) + hcl.BODY_CLEARANCE_M
-    _, width, _ = drawn.boxes[0].size
+    width = track_m + 2 * inboard + 2 * hcl.BODY_CLEARANCE_M
     size = (params["a"] + params["b"] + 2 * hcl.BODY_OVERHANG_M, width, hcl.BODY_SLAB_M)
     body = dataclasses.replace(drawn.boxes[0], bottom=bottom, size=size)
     return dataclasses.replace(drawn, boxes=(body,), springs=(), links=links)

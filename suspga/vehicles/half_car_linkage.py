@@ -39,6 +39,7 @@ from suspga.vehicles.base import (
     Signal,
     Tyre,
     actuator_bias,
+    body_inertia,
     body_mass,
     body_pos,
     linear_run,
@@ -74,9 +75,14 @@ def _axle(axle: str) -> tuple[Parameter, ...]:
     )  # fmt: skip
 
 
+# the body has no yaw freedom: its yaw inertia follows the pitch inertia, so that the
+# three stay a physical body's (A + B >= C) for any pitch and roll inertia written
+PITCH_INERTIA = dataclasses.replace(
+    half_car.PARAMETERS["iy"], also=((body_inertia("chassis", 2), 1.0),)
+)
 PARAMETERS = registry(
     half_car.PARAMETERS["ms"],
-    half_car.PARAMETERS["iy"],
+    PITCH_INERTIA,
     Parameter("a", "cg_to_front", "m", "CG to front axle", body_pos("front_mount", 0),
               structural=True),
     Parameter("b", "cg_to_rear", "m", "CG to rear axle", body_pos("rear_mount", 0), -1.0,
