@@ -118,12 +118,34 @@ def vehicle_spec(scen: Scenario) -> mujoco.MjSpec:
 
 def check_model(scen: Scenario) -> None:
     """The scenario's MJCF compiles and has every element and sensor its kind addresses
-    (the builder checks both).
+    (the builder checks both), and with the scenario's values every body's inertia is a
+    rigid body's (MuJoCo's writer refuses the model of the run's log otherwise).
 
     Raises:
-        InputError: naming the scenario file, ``vehicle.model`` and the problem.
+        InputError: naming the scenario file, ``vehicle.model`` (or the inertia's key)
+            and the problem.
     """
-    build_model(scen)
+    _check_inertias(scen, build_model(scen))
+
+
+INERTIA_KEYS = {0: "roll_inertia", 1: "pitch_inertia"}  # a body's diagonal: x, y (z: yaw)
+
+
+def _check_inertias(scen: Scenario, model: mujoco.MjModel) -> None:
+    """Each body's principal inertias (kg.m^2) at most the sum of the other two."""
+    keys = {p.key for p in scen.kind.parameters.values()}
+    for b in range(1, model.nbody):
+        d = model.body_inertia[b]
+        for i in range(3):
+            if d[i] > (d[(i + 1) % 3] + d[(i + 2) % 3]) * (1 + 1e-9):
+                key = INERTIA_KEYS.get(i, "")
+                key = key if key in keys else "model"
+                raise InputError(
+                    f"body {model.body(b).name}'s inertia (roll, pitch, yaw) "
+                    f"{d[0]:g}, {d[1]:g}, {d[2]:g} kg.m^2 is not a rigid body's: each "
+                    "must be at most the sum of the other two",
+                    file=scen.source, key=f"vehicle.{key}",
+                )  # fmt: skip
 
 
 def write_parameters(

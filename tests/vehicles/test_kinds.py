@@ -109,3 +109,26 @@ def test_each_kinds_responses_start_at_rest_at_equilibrium(kind):
         moving.pop("crest_factor", None)  # a ratio of nothing to nothing
         limit = 1e-6
     assert max(abs(v) for v in moving.values() if np.isfinite(v)) < limit, moving
+
+
+def test_an_inertia_no_rigid_body_has_is_one_line_exit_2_nothing_written(tmp_path):
+    """On the full car, a pitch inertia above the roll and yaw inertias' sum (MuJoCo's
+    writer would refuse the run's model) is refused at load, naming the key; on the
+    linkage full car, whose yaw inertia follows the pitch inertia, it is a body."""
+    import yaml
+
+    import suspga
+    from tests.conftest import run_cli
+
+    for name in ("full_car", "full_car_linkage"):
+        data = dict(kind_scenario(KINDS[name]).raw)
+        data["vehicle"] = {**data["vehicle"], "pitch_inertia": 1e6, "roll_inertia": 500.0}
+        if name == "full_car_linkage":
+            assert suspga.load(data).parameters()["iy"] == 1e6
+            continue
+        path = tmp_path / "bad.yaml"
+        path.write_text(yaml.safe_dump(data))
+        log = tmp_path / "out.mcap"
+        status, out, err = run_cli(["optimize", str(path), "--log", str(log)])
+        assert status == 2 and out == "" and not log.exists()
+        assert len(err.strip().splitlines()) == 1 and "vehicle.pitch_inertia" in err, err
