@@ -197,38 +197,31 @@ def write(
             model.actuator_forcerange[a] = [lo, hi]
     if chosen.bump_stop or chosen.rebound_stop:
         ride = _ride(corner, fitted, values, float(model.qpos_spring[qadr]))
-        v = fitted.values
-        for stop in ("bump", "rebound"):
-            if getattr(chosen, f"{stop}_stop") and getattr(chosen, f"{stop}_table") is not None:
-                for i, (b0, b1, lo, hi) in enumerate(fitted.stop_terms(stop, ride, corner.sign)):
-                    a = model.actuator(f"{names[f'{stop}_table']}{i}").id
-                    model.actuator_biasprm[a, :3] = [b0, b1, 0.0]
-                    model.actuator_forcerange[a] = [lo, hi]
-        if chosen.bump_stop and chosen.bump_table is None:
-            t = model.tendon(names["bump_stop"]).id
-            model.tendon_lengthspring[t] = [ride - v["bump_stop_clearance"], BAND_M]
-            model.tendon_stiffness[t] = v["bump_stop_stiffness"]
-        if chosen.rebound_stop and chosen.rebound_table is None:
-            t = model.tendon(names["rebound_stop"]).id
-            model.tendon_lengthspring[t] = [-BAND_M, ride + v["rebound_stop_clearance"]]
-            model.tendon_stiffness[t] = v["rebound_stop_stiffness"]
+        _place_stops(model, names, fitted, ride, corner.sign)
 
 
 def _line_stops(model: Any, corner: Corner, fitted: Fitted, prefix: str) -> None:
-    """A linkage corner's stops along the spring's line, engaged the clearance (m along
-    the line) from its length at the design position (the corner's rest,
-    ``linkage.ride.rest``): a linear one a spring on a tendon along the line with a
-    dead band, a tabulated one clamped affine actuators on the line's length."""
+    """A linkage corner's stops along the spring's line (:func:`_place_stops`, the
+    line's length its coordinate), engaged the clearance (m along the line) from its
+    length at the design position (the corner's rest, ``linkage.ride.rest``)."""
     import mujoco
 
-    names = _names(corner, prefix)
-    chosen, v = fitted.spec, fitted.values
     data = mujoco.MjData(model)
     mujoco.mj_fwdPosition(model, data)  # at qpos0, the design position
     ride = float(data.ten_length[model.tendon(prefix + corner.joint).id])
+    _place_stops(model, _names(corner, prefix), fitted, ride, 1.0)
+
+
+def _place_stops(
+    model: Any, names: Mapping[str, str], fitted: Fitted, ride: float, sign: float
+) -> None:
+    """Places a corner's stops around ``ride``, the extension coordinate at ride height
+    (its joint's or line's, ``sign`` times it): a tabulated stop's clamped affine
+    actuators, a linear stop's spring on a tendon with a dead band."""
+    chosen, v = fitted.spec, fitted.values
     for stop in ("bump", "rebound"):
         if getattr(chosen, f"{stop}_stop") and getattr(chosen, f"{stop}_table") is not None:
-            for i, (b0, b1, lo, hi) in enumerate(fitted.stop_terms(stop, ride, 1.0)):
+            for i, (b0, b1, lo, hi) in enumerate(fitted.stop_terms(stop, ride, sign)):
                 a = model.actuator(f"{names[f'{stop}_table']}{i}").id
                 model.actuator_biasprm[a, :3] = [b0, b1, 0.0]
                 model.actuator_forcerange[a] = [lo, hi]
